@@ -1,0 +1,30 @@
+from setuptools import find_packages, setup
+
+PACKAGE = "ppdw_evolve"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="ppdw developers",
+    maintainer_email="dev@ppdw.example.org",
+    description="The paper's genetic algorithm over a ROS 2 graph of sim nodes, SQLite results, MCAP logs and reports.",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "evolve = ppdw_evolve.evolve_node:main",
+            "export = ppdw_evolve.export_cli:main",
+            "record = ppdw_evolve.record_node:main",
+            "play = ppdw_evolve.play_node:main",
+            "mcap_info = ppdw_evolve.mcap_info_cli:main",
+            "report = ppdw_evolve.report_cli:main",
+            "robustness = ppdw_evolve.robustness_cli:main",
+        ],
+    },
+)

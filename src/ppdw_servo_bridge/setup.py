@@ -1,0 +1,26 @@
+from setuptools import find_packages, setup
+
+PACKAGE = "ppdw_servo_bridge"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="ppdw developers",
+    maintainer_email="dev@ppdw.example.org",
+    description="Streams an evolved gait to an RC servo controller (Pololu Maestro, Lynxmotion SSC-32) over serial.",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "bridge = ppdw_servo_bridge.bridge_node:main",
+            "gait_player = ppdw_servo_bridge.gait_player_node:main",
+            "mock_servo = ppdw_servo_bridge.mock_servo_cli:main",
+        ],
+    },
+)
