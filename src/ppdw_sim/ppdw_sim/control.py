@@ -15,6 +15,8 @@ import math
 from dataclasses import dataclass
 from typing import Union
 
+import numpy as np
+
 
 @dataclass(frozen=True)
 class Oscillator:
@@ -80,3 +82,24 @@ class Gait:
     def from_controllers(cls, controllers: dict[str, JointController]) -> Gait:
         """The gait of a walker given all its joint controllers (compliant ones are dropped)."""
         return cls({n: c for n, c in controllers.items() if isinstance(c, Oscillator)})
+
+
+def compliant_torques_nm(
+    elasticity: np.ndarray,
+    viscosity: np.ndarray,
+    angle_rad: np.ndarray,
+    velocity_rad_s: np.ndarray,
+    inv_mass_block: np.ndarray,
+    dt_s: float,
+) -> np.ndarray:
+    """Spring-damper torques of all compliant joints at once, evaluated at the next state.
+
+    Solves tau = -K (q + h dq') - C dq' with dq' = dq + h A tau, where A is the compliant-joint block
+    of the inverse joint-space mass matrix (it couples the joints through the body): the matrix
+    form of :meth:`Compliance.torque_nm` (A = 1/I for one joint). Unconditionally stable for any
+    K, C >= 0, at the cost of numerical damping when h sqrt(K/I) is large.
+    """
+    k = np.diag(elasticity)
+    b = dt_s * k + np.diag(viscosity)
+    lhs = np.eye(len(elasticity)) + dt_s * b @ inv_mass_block
+    return np.linalg.solve(lhs, -k @ angle_rad - b @ velocity_rad_s)

@@ -1,0 +1,26 @@
+# Section 5 / Fig. 13(b): the one-motor quadruped PPDW. Front and rear bodies joined by the actuated torso roll joint,
+# compliant shoulder and hip pitch joints, rigid legs with feet. Its few free parameters are the genes
+# (torso height and mass share, leg length and pitch, foot size, hip elasticity/viscosity,
+# torso amplitude, cycle). The paper tuned these by hand; we search them at a small GA scale.
+name: ppdw_quadruped
+description: "One-motor quadruped PPDW (Fig. 13b): 10 seeds x 50 generations x 50 genomes, 10 s"
+body: ppdw_quadruped
+duration_s: 10.0
+total_mass_kg: 20.0
+physics:
+  timestep_s: 0.01
+  gravity_m_s2: 9.8
+  friction: 1.0
+  contact_stiffness_n_m: 5000.0
+  contact_damping_n_s_m: 3000.0
+  oscillator_torque_limit_nm: 100.0
+termination:
+  fall_height_ratio: 0.9
+  stuck_distance_m: 0.005
+  stuck_window_s: 1.0
+ga:
+  seeds: 10
+  generations: 50
+  population: 50
+  crossover_rate: 0.1
+  mutation_rate: 0.1

@@ -1,0 +1,195 @@
+"""One evaluation of a walker (sections 2.2 and 2.6): terminations, distance and energy.
+
+Per step (dt = physics.timestep_s, time t = k dt):
+1. read joint angles q and velocities dq;
+2. compliant joints get the stable-PD spring-damper torque (control.Compliance.torque_nm);
+   oscillators get angle control toward Gait.targets_rad(t + dt) through pybullet's constraint
+   motor, limited to physics.oscillator_torque_limit_nm;
+3. step; read the motor torque tau actually applied and the new velocities.
+
+Energy (over the N actuated joints only; compliant joints are passive):
+- mechanical_energy_j = sum_i integral |tau_i dq_i| dt over the episode;
+- energy_paper_j (equation 2, as printed): (sum_i integral_0^T |2 pi tau_i dq_i| dt) * T, with T the
+  walking cycle (the shared oscillator cycle); the integral over one cycle is the episode integral
+  divided by the number of cycles in the episode, n = sim_time_s / T;
+- efficiency_paper_j_per_m (equation 3): energy_paper_j / Dis, Dis = distance per cycle = distance_m / n;
+- cost_of_transport = mechanical_energy_j / (m g distance_m).
+Ratios with distance <= 0 (or without oscillators) are null.
+
+Terminations (fitness -1.0): "fell" when the COG height drops below fall_height_ratio times its
+initial height; "stuck" when, within a window of stuck_window_s (consecutive windows from t = 0),
+no foot moves farther than stuck_distance_m from where it was at the window's start; "unstable"
+when any state becomes non-finite. Otherwise fitness = distance_m = forward (x) displacement of the
+COG over duration_s.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as pb
+
+from ppdw_sim.body import WalkerSpec
+from ppdw_sim.config import ExperimentConfig
+from ppdw_sim.control import Compliance, Oscillator, compliant_torques_nm
+from ppdw_sim.physics import World, is_finite
+
+FrameCallback = Callable[[float, "World", np.ndarray, np.ndarray, np.ndarray], None]
+
+
+@dataclass
+class EpisodeResult:
+    """The per-episode result keys of `evaluate --json` (SI units)."""
+
+    fitness: float
+    distance_m: float
+    energy_paper_j: float | None
+    efficiency_paper_j_per_m: float | None
+    mechanical_energy_j: float
+    cost_of_transport: float | None
+    walking_cycle_s: float | None
+    angular_velocity_rad_s: float | None
+    actuated_joints: list[str]
+    actuated_sets: list[str]
+    terminated: str | None
+    sim_time_s: float
+
+    def to_dict(self) -> dict:
+        """JSON-safe dict (non-finite numbers become null)."""
+        out = {}
+        for k, v in self.__dict__.items():
+            out[k] = None if isinstance(v, float) and not math.isfinite(v) else v
+        return out
+
+
+class Episode:
+    """A walker in a fresh world for one configured episode."""
+
+    def __init__(self, spec: WalkerSpec, config: ExperimentConfig) -> None:
+        self.spec = spec
+        self.config = config
+
+    def run(
+        self, on_frame: FrameCallback | None = None, frame_every: int = 1, renderable: bool = False
+    ) -> EpisodeResult:
+        """Simulate; on_frame(t_s, world, q, dq, tau) is called every `frame_every` steps (and at t=0)."""
+        world = World(self.spec, self.config.physics, renderable=renderable)
+        try:
+            return self._run(world, on_frame, max(1, frame_every))
+        finally:
+            world.close()
+
+    def _run(self, world: World, on_frame, frame_every: int) -> EpisodeResult:
+        cfg, ph, term = self.config, self.config.physics, self.config.termination
+        dt = ph.timestep_s
+        joints = self.spec.movable_joints
+        idx = [world.joint_index[j.name] for j in joints]
+        osc_pos = [k for k, j in enumerate(joints) if isinstance(j.controller, Oscillator)]
+        comp_pos = [k for k, j in enumerate(joints) if isinstance(j.controller, Compliance)]
+        oscillators = [joints[k].controller for k in osc_pos]
+        compliances = [joints[k].controller for k in comp_pos]
+        k_el = np.array([cm.elasticity for cm in compliances])
+        c_vi = np.array([cm.viscosity for cm in compliances])
+        # Mass-matrix rows of the compliant joints: 6 floating-base DOF, then revolute joints by index.
+        dof = {j: n for n, j in enumerate(sorted(world.joint_index.values()))}
+        all_idx = sorted(world.joint_index.values())
+        order = [idx.index(j) for j in all_idx]
+        comp_rows = [6 + dof[idx[p]] for p in comp_pos]
+        osc_idx = [idx[k] for k in osc_pos]
+        comp_idx = [idx[k] for k in comp_pos]
+        forces = [ph.oscillator_torque_limit_nm] * len(osc_idx)
+        pos_gains = [ph.oscillator_position_gain] * len(osc_idx)
+        vel_gains = [ph.oscillator_velocity_gain] * len(osc_idx)
+        rows = list(world.link_index)
+        feet = [rows.index(f) for f in self.spec.feet]
+        c, body = world.client, world.body
+        gait = self.spec.gait
+        cycle = gait.cycle_s
+
+        com0 = world.com()
+        foot_ref = world.link_com_positions()[feet]
+        foot_max = 0.0
+        steps = int(round(cfg.duration_s / dt))
+        window_steps = max(1, int(round(term.stuck_window_s / dt)))
+        q, dq, tau = world.joint_states(idx)
+        if on_frame:
+            on_frame(0.0, world, q, dq, tau)
+        work_abs = 0.0
+        speed_sum = 0.0
+        terminated: str | None = None
+        com = com0
+        k = 0
+        for k in range(1, steps + 1):
+            t_next = k * dt
+            if comp_idx:
+                mass = np.array(pb.calculateMassMatrix(body, q[order].tolist(), physicsClientId=c))
+                block = np.linalg.inv(mass)[np.ix_(comp_rows, comp_rows)]
+                torques = compliant_torques_nm(k_el, c_vi, q[comp_pos], dq[comp_pos], block, dt)
+                pb.setJointMotorControlArray(
+                    body, comp_idx, pb.TORQUE_CONTROL, forces=torques.tolist(), physicsClientId=c
+                )
+            if osc_idx:
+                pb.setJointMotorControlArray(
+                    body, osc_idx, pb.POSITION_CONTROL,
+                    targetPositions=[o.target_rad(t_next) for o in oscillators],
+                    targetVelocities=[o.target_velocity_rad_s(t_next) for o in oscillators],
+                    forces=forces, positionGains=pos_gains, velocityGains=vel_gains, physicsClientId=c,
+                )
+            world.step()
+            q, dq, tau = world.joint_states(idx)
+            positions = world.link_com_positions()
+            if not is_finite(q, dq, tau, positions):
+                terminated = "unstable"
+                break
+            com = world.masses @ positions / world.masses.sum()
+            if osc_pos:
+                w = np.abs(tau[osc_pos] * dq[osc_pos])
+                work_abs += float(w.sum()) * dt
+                speed_sum += float(np.abs(dq[osc_pos]).mean()) * dt
+            if on_frame and k % frame_every == 0:
+                on_frame(t_next, world, q, dq, tau)
+            if com[2] < term.fall_height_ratio * com0[2]:
+                terminated = "fell"
+                break
+            foot_now = positions[feet]
+            foot_max = max(foot_max, float(np.linalg.norm(foot_now - foot_ref, axis=1).max()))
+            if k % window_steps == 0:
+                if foot_max <= term.stuck_distance_m:
+                    terminated = "stuck"
+                    break
+                foot_ref, foot_max = foot_now, 0.0
+        sim_time = k * dt
+        return self._result(com0, com, sim_time, work_abs, speed_sum, cycle, terminated)
+
+    def _result(self, com0, com, sim_time, work_abs, speed_sum, cycle, terminated) -> EpisodeResult:
+        cfg = self.config
+        finite = terminated != "unstable"
+        distance = float(com[0] - com0[0]) if finite else float("nan")
+        fitness = cfg.termination.fitness_on_termination if terminated else distance
+        mech = work_abs if finite else float("nan")
+        energy_paper = eff = cot = None
+        if cycle is not None and finite and sim_time > 0:
+            n_cycles = sim_time / cycle
+            energy_paper = 2.0 * math.pi * work_abs / n_cycles * cycle
+            per_cycle = distance / n_cycles
+            eff = energy_paper / per_cycle if per_cycle > 0 else None
+        if finite and distance > 0:
+            cot = mech / (self.spec.total_mass_kg * cfg.physics.gravity_m_s2 * distance)
+        ang = speed_sum / sim_time if (cycle is not None and finite and sim_time > 0) else None
+        return EpisodeResult(
+            fitness=float(fitness),
+            distance_m=distance,
+            energy_paper_j=energy_paper,
+            efficiency_paper_j_per_m=eff,
+            mechanical_energy_j=mech,
+            cost_of_transport=cot,
+            walking_cycle_s=cycle,
+            angular_velocity_rad_s=ang,
+            actuated_joints=self.spec.actuated_joints,
+            actuated_sets=self.spec.actuated_sets,
+            terminated=terminated,
+            sim_time_s=round(sim_time, 9),
+        )

@@ -1,0 +1,159 @@
+"""The pybullet world of section 2.1: ground, contacts, one walker, and stepping.
+
+A fresh DIRECT-mode client per episode keeps every evaluation independent of what ran before
+(bit-identical results in any process and any order). Ground contact is a spring-damper
+(contactStiffness / contactDamping on plane and walker links), friction 1.0, gravity 9.8, and
+time step 0.01 s, as configured.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+
+import numpy as np
+import pybullet as pb
+
+from ppdw_sim.body import WalkerSpec
+from ppdw_sim.config import PhysicsConfig
+from ppdw_sim.urdf import to_urdf
+
+
+class World:
+    """One pybullet client holding the ground and one walker; close() releases it."""
+
+    def __init__(self, spec: WalkerSpec, physics: PhysicsConfig, renderable: bool = False) -> None:
+        self.spec = spec
+        self.physics = physics
+        self.client = pb.connect(pb.DIRECT)
+        try:
+            self._build(renderable)
+        except Exception:
+            self.close()
+            raise
+
+    def _build(self, renderable: bool) -> None:
+        c, ph = self.client, self.physics
+        pb.resetSimulation(physicsClientId=c)
+        pb.setGravity(0.0, 0.0, -ph.gravity_m_s2, physicsClientId=c)
+        pb.setPhysicsEngineParameter(
+            fixedTimeStep=ph.timestep_s,
+            numSolverIterations=ph.solver_iterations,
+            numSubSteps=0,
+            deterministicOverlappingPairs=1,
+            physicsClientId=c,
+        )
+        plane_shape = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
+        plane_visual = -1
+        if renderable:
+            plane_visual = pb.createVisualShape(
+                pb.GEOM_BOX, halfExtents=[50, 50, 0.001], rgbaColor=[0.82, 0.86, 0.8, 1], physicsClientId=c
+            )
+        # Slope: the ground rises along +x by slope_rad.
+        orn = pb.getQuaternionFromEuler([0.0, -ph.slope_rad, 0.0])
+        self.plane = pb.createMultiBody(0, plane_shape, plane_visual, [0, 0, 0], orn, physicsClientId=c)
+        fd, path = tempfile.mkstemp(suffix=".urdf", prefix="ppdw_")
+        try:
+            with os.fdopen(fd, "w") as fh:
+                fh.write(to_urdf(self.spec))
+            root = self.spec.frame_origin(self.spec.root.name)
+            self.body = pb.loadURDF(
+                path,
+                basePosition=[float(root[0]), float(root[1]), float(root[2])],
+                flags=pb.URDF_USE_INERTIA_FROM_FILE,
+                physicsClientId=c,
+            )
+        finally:
+            os.unlink(path)
+        n = pb.getNumJoints(self.body, physicsClientId=c)
+        self.joint_index: dict[str, int] = {}
+        self.link_index: dict[str, int] = {self.spec.root.name: -1}
+        for i in range(n):
+            info = pb.getJointInfo(self.body, i, physicsClientId=c)
+            self.link_index[info[12].decode()] = i
+            if info[2] == pb.JOINT_REVOLUTE:
+                self.joint_index[info[1].decode()] = i
+        for link in [-1, *range(n)]:
+            pb.changeDynamics(
+                self.body, link, lateralFriction=ph.friction, contactStiffness=ph.contact_stiffness_n_m,
+                contactDamping=ph.contact_damping_n_s_m, linearDamping=0.0, angularDamping=0.0,
+                physicsClientId=c,
+            )
+        pb.changeDynamics(
+            self.plane, -1, lateralFriction=ph.friction, contactStiffness=ph.contact_stiffness_n_m,
+            contactDamping=ph.contact_damping_n_s_m, physicsClientId=c,
+        )
+        movable = list(self.joint_index.values())
+        # Free every revolute joint of pybullet's default velocity motor; controllers take over.
+        pb.setJointMotorControlArray(
+            self.body, movable, pb.VELOCITY_CONTROL, forces=[0.0] * len(movable), physicsClientId=c
+        )
+        self.masses = np.array([self.spec.link(name).mass_kg for name in self.link_index])
+        self.link_ids = [i for i in self.link_index.values() if i >= 0]
+
+    def joint_states(self, indices: list[int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Angles (rad), velocities (rad/s) and applied motor torques (N m) of the given joints."""
+        states = pb.getJointStates(self.body, indices, physicsClientId=self.client)
+        q = np.array([s[0] for s in states])
+        dq = np.array([s[1] for s in states])
+        tau = np.array([s[3] for s in states])
+        return q, dq, tau
+
+    def link_com_positions(self) -> np.ndarray:
+        """World centre-of-mass position of every link (root first), shape (n_links, 3), in m."""
+        base = pb.getBasePositionAndOrientation(self.body, physicsClientId=self.client)[0]
+        states = pb.getLinkStates(self.body, self.link_ids, physicsClientId=self.client)
+        return np.array([base, *[s[0] for s in states]])
+
+    def link_frame_poses(self) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
+        """World pose (xyz m, quaternion xyzw) of every URDF link frame."""
+        c = self.client
+        pos, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
+        # The base pose pybullet reports is the inertial frame; convert to the URDF link frame.
+        inv_pos, inv_orn = pb.invertTransform(*pb.getDynamicsInfo(self.body, -1, physicsClientId=c)[3:5])
+        root_pos, root_orn = pb.multiplyTransforms(pos, orn, inv_pos, inv_orn)
+        out = {self.spec.root.name: (tuple(root_pos), tuple(root_orn))}
+        states = pb.getLinkStates(self.body, self.link_ids, physicsClientId=c)
+        names = [n for n, i in self.link_index.items() if i >= 0]
+        for name, s in zip(names, states, strict=True):
+            out[name] = (tuple(s[4]), tuple(s[5]))
+        return out
+
+    def com(self) -> np.ndarray:
+        """Whole-body centre of gravity (m)."""
+        return self.masses @ self.link_com_positions() / self.masses.sum()
+
+    def step(self) -> None:
+        """Advance one time step."""
+        pb.stepSimulation(physicsClientId=self.client)
+
+    def render(self, width: int, height: int, target: np.ndarray, distance_m: float = 2.5) -> np.ndarray:
+        """An RGB image (height, width, 3) from the offscreen TinyRenderer, looking at target."""
+        view = pb.computeViewMatrixFromYawPitchRoll(
+            target.tolist(), distance_m, 50.0, -20.0, 0.0, 2, physicsClientId=self.client
+        )
+        proj = pb.computeProjectionMatrixFOV(45.0, width / height, 0.05, 50.0, physicsClientId=self.client)
+        img = pb.getCameraImage(
+            width, height, view, proj, renderer=pb.ER_TINY_RENDERER, physicsClientId=self.client
+        )
+        return np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
+
+    def close(self) -> None:
+        """Disconnect the client (idempotent)."""
+        if self.client is not None and self.client >= 0:
+            try:
+                pb.disconnect(physicsClientId=self.client)
+            except pb.error:
+                pass
+        self.client = -1
+
+
+def is_finite(*arrays: np.ndarray) -> bool:
+    """True when every value is finite."""
+    return all(bool(np.all(np.isfinite(a))) for a in arrays)
+
+
+def angle_wrap(a: float) -> float:
+    """Wrap an angle to (-pi, pi]."""
+    return math.atan2(math.sin(a), math.cos(a))

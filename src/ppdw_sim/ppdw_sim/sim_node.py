@@ -1,0 +1,148 @@
+"""`ros2 run ppdw_sim sim`: a PyBullet simulation node that evaluates genomes set as a parameter.
+
+Setting the `genome` parameter (double array) validates it against the current `config` and starts
+one episode in a worker thread; an invalid genome, or one sent while an episode runs, is refused
+through the set-parameters result with the reason. Each finished episode is published on
+`~/result` as one JSON object (the keys of `evaluate --json` plus `episode`).
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+import time
+
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor, ParameterType, SetParametersResult
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+from ppdw_sim.config import ConfigError, ExperimentConfig, load_config
+from ppdw_sim.episode import Episode
+from ppdw_sim.evaluate_cli import result_record
+from ppdw_sim.families import decode
+from ppdw_sim.urdf import to_urdf
+
+
+class SimNode(Node):
+    """Evaluates one genome at a time; publishes joint_states, robot_description and ~/result."""
+
+    def __init__(self) -> None:
+        super().__init__("sim")
+        self._lock = threading.Lock()
+        self._busy = False
+        self._episode = 0
+        self._config: ExperimentConfig | None = None
+        self.declare_parameter(
+            "config", "", ParameterDescriptor(type=ParameterType.PARAMETER_STRING, description="experiment YAML path")
+        )
+        self.declare_parameter(
+            "genome",
+            Parameter.Type.DOUBLE_ARRAY,
+            ParameterDescriptor(
+                type=ParameterType.PARAMETER_DOUBLE_ARRAY, description="loci; setting it starts one episode"
+            ),
+        )
+        self.declare_parameter(
+            "realtime", False, ParameterDescriptor(description="pace the simulation at wall-clock speed")
+        )
+        self.declare_parameter(
+            "joint_state_rate", 50.0, ParameterDescriptor(description="joint_states rate in Hz of sim time; 0 = off")
+        )
+        config_path = self.get_parameter("config").value
+        if config_path:
+            try:
+                self._config = load_config(config_path)
+            except ConfigError as exc:
+                self.get_logger().error(f"config: {exc}; set a valid `config` before sending genomes")
+        self.add_on_set_parameters_callback(self._on_set)
+        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
+        self._description_pub = self.create_publisher(String, "robot_description", latched)
+        self._joint_pub = self.create_publisher(JointState, "joint_states", 10)
+        self._result_pub = self.create_publisher(String, "~/result", QoSProfile(depth=100))
+        self.get_logger().info(f"ready (config: {config_path or 'none'})")
+
+    def _on_set(self, params: list[Parameter]) -> SetParametersResult:
+        updates = {p.name: p for p in params}
+        config = self._config
+        with self._lock:
+            if self._busy and ("genome" in updates or "config" in updates):
+                return SetParametersResult(successful=False, reason=f"busy: episode {self._episode} is running")
+            if "config" in updates:
+                try:
+                    config = load_config(str(updates["config"].value))
+                except ConfigError as exc:
+                    return SetParametersResult(successful=False, reason=str(exc))
+            rate = updates.get("joint_state_rate")
+            if rate is not None and (not isinstance(rate.value, (int, float)) or rate.value < 0):
+                return SetParametersResult(successful=False, reason="joint_state_rate must be a number >= 0")
+            if "realtime" in updates and not isinstance(updates["realtime"].value, bool):
+                return SetParametersResult(successful=False, reason="realtime must be a bool")
+            if "genome" not in updates:
+                self._config = config
+                return SetParametersResult(successful=True)
+            if config is None:
+                return SetParametersResult(successful=False, reason="no config: set the `config` parameter first")
+            loci = updates["genome"].value
+            try:
+                spec = decode(config.body, list(loci or []), config.total_mass_kg)
+            except (TypeError, ValueError) as exc:
+                return SetParametersResult(successful=False, reason=f"invalid genome: {exc}")
+            self._config = config
+            self._busy = True
+            self._episode += 1
+            episode = self._episode
+        threading.Thread(target=self._run, args=(config, list(loci), spec, episode), daemon=True).start()
+        return SetParametersResult(successful=True)
+
+    def _run(self, config: ExperimentConfig, loci: list[float], spec, episode: int) -> None:
+        try:
+            self._description_pub.publish(String(data=to_urdf(spec)))
+            names = [j.name for j in spec.movable_joints]
+            rate = float(self.get_parameter("joint_state_rate").value)
+            realtime = bool(self.get_parameter("realtime").value)
+            dt = config.physics.timestep_s
+            every = max(1, int(round(1.0 / (rate * dt)))) if rate > 0 else 1
+            start = time.monotonic()
+
+            def on_frame(t_s, world, q, dq, tau) -> None:
+                if realtime:
+                    lag = t_s - (time.monotonic() - start)
+                    if lag > 0:
+                        time.sleep(lag)
+                if rate > 0:
+                    msg = JointState(name=names, position=q.tolist(), velocity=dq.tolist(), effort=tau.tolist())
+                    msg.header.stamp = self.get_clock().now().to_msg()
+                    msg.header.frame_id = spec.root.name
+                    self._joint_pub.publish(msg)
+
+            hook = on_frame if (rate > 0 or realtime) else None
+            result = Episode(spec, config).run(on_frame=hook, frame_every=every if rate > 0 else 1).to_dict()
+            record = {**result_record(config, loci, result), "episode": episode}
+        except Exception as exc:  # the node must survive anything an episode does
+            self.get_logger().error(f"episode {episode} failed: {exc!r}")
+            record = {"episode": episode, "error": repr(exc), "loci": loci, "config": config.source_path}
+        with self._lock:
+            self._busy = False
+        self._result_pub.publish(String(data=json.dumps(record)))
+
+
+def main(args: list[str] | None = None) -> None:
+    """Spin the sim node until Ctrl-C / SIGTERM."""
+    rclpy.init(args=args)
+    node = SimNode()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
