@@ -17,9 +17,6 @@ setup(
     description="Pseudo passive dynamic walkers in PyBullet: genome decoding, bodies, URDF, episodes, and the sim node.",
     license="Apache-2.0",
     entry_points={
-        "console_scripts": [
-            "sim = ppdw_sim.sim_node:main",
-            "evaluate = ppdw_sim.evaluate_cli:main"
-        ],
+        "console_scripts": ["sim = ppdw_sim.sim_node:main", "evaluate = ppdw_sim.evaluate_cli:main"],
     },
 )

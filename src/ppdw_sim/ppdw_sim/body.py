@@ -195,7 +195,8 @@ def lift_to_ground(links: list[LinkSpec], joints: list[JointSpec], clearance_m: 
     lowest = min(float(lk.corners()[:, 2].min()) for lk in links)
     dz = clearance_m - lowest
     links2 = [
-        LinkSpec(lk.name, lk.shape, lk.size_m, lk.mass_kg, _shift(lk.center_m, dz), lk.pitch_rad) for lk in links
+        LinkSpec(lk.name, lk.shape, lk.size_m, lk.mass_kg, _shift(lk.center_m, dz), lk.pitch_rad)
+        for lk in links
     ]
     joints2 = [
         JointSpec(j.name, j.parent, j.child, _shift(j.point_m, dz), j.axis, j.joint_set, j.controller)

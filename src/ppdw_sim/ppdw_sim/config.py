@@ -146,7 +146,9 @@ def _check_ranges(c: ExperimentConfig) -> None:
     need(p.solver_iterations >= 1, "physics.solver_iterations must be >= 1")
     need(abs(p.slope_rad) < 0.5, f"physics.slope_rad: {p.slope_rad} must be within +-0.5")
     t = c.termination
-    need(0.0 < t.fall_height_ratio < 1.0, f"termination.fall_height_ratio: {t.fall_height_ratio} not in (0, 1)")
+    need(
+        0.0 < t.fall_height_ratio < 1.0, f"termination.fall_height_ratio: {t.fall_height_ratio} not in (0, 1)"
+    )
     need(t.stuck_distance_m >= 0.0, "termination.stuck_distance_m must be >= 0")
     need(t.stuck_window_s > 0.0, "termination.stuck_window_s must be > 0")
     g = c.ga

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Union
 
 import numpy as np
 
@@ -51,10 +50,12 @@ class Compliance:
         stiff k, c where the explicit form diverges at dt = 0.01 s.
         """
         k, c, h, i = self.elasticity, self.viscosity, dt_s, inertia_kg_m2
-        return -(k * (angle_rad + h * velocity_rad_s) + c * velocity_rad_s) / (1.0 + h * c / i + h * h * k / i)
+        return -(k * (angle_rad + h * velocity_rad_s) + c * velocity_rad_s) / (
+            1.0 + h * c / i + h * h * k / i
+        )
 
 
-JointController = Union[Oscillator, Compliance]
+JointController = Oscillator | Compliance
 
 
 @dataclass(frozen=True)
@@ -84,6 +85,29 @@ class Gait:
         return cls({n: c for n, c in controllers.items() if isinstance(c, Oscillator)})
 
 
+class CompliantSet:
+    """All compliant joints of a walker, solved together at the next state (implicit Euler).
+
+    Solves tau = -K (q + h dq') - C dq' with dq' = dq + h A tau, where A is the compliant-joint block
+    of the inverse joint-space mass matrix (it couples the joints through the body): the matrix
+    form of :meth:`Compliance.torque_nm` (A = 1/I for one joint). Unconditionally stable for any
+    K, C >= 0, at the cost of numerical damping when h sqrt(K/I) is large.
+    """
+
+    def __init__(self, joints: list[Compliance], dt_s: float) -> None:
+        self.dt_s = dt_s
+        self.k = np.diag([j.elasticity for j in joints])
+        self.b = dt_s * self.k + np.diag([j.viscosity for j in joints])
+        self.eye = np.eye(len(joints))
+
+    def torques_nm(
+        self, angle_rad: np.ndarray, velocity_rad_s: np.ndarray, inv_mass_block: np.ndarray
+    ) -> np.ndarray:
+        """Joint torques (N m) for angles, velocities and the inverse-mass block A (1/(kg m^2))."""
+        lhs = self.eye + self.dt_s * self.b @ inv_mass_block
+        return np.linalg.solve(lhs, -self.k @ angle_rad - self.b @ velocity_rad_s)
+
+
 def compliant_torques_nm(
     elasticity: np.ndarray,
     viscosity: np.ndarray,
@@ -92,14 +116,8 @@ def compliant_torques_nm(
     inv_mass_block: np.ndarray,
     dt_s: float,
 ) -> np.ndarray:
-    """Spring-damper torques of all compliant joints at once, evaluated at the next state.
-
-    Solves tau = -K (q + h dq') - C dq' with dq' = dq + h A tau, where A is the compliant-joint block
-    of the inverse joint-space mass matrix (it couples the joints through the body): the matrix
-    form of :meth:`Compliance.torque_nm` (A = 1/I for one joint). Unconditionally stable for any
-    K, C >= 0, at the cost of numerical damping when h sqrt(K/I) is large.
-    """
-    k = np.diag(elasticity)
-    b = dt_s * k + np.diag(viscosity)
-    lhs = np.eye(len(elasticity)) + dt_s * b @ inv_mass_block
-    return np.linalg.solve(lhs, -k @ angle_rad - b @ velocity_rad_s)
+    """One-shot form of :class:`CompliantSet` (N m)."""
+    joints = [Compliance(float(k), float(c)) for k, c in zip(elasticity, viscosity, strict=True)]
+    return CompliantSet(joints, dt_s).torques_nm(
+        np.asarray(angle_rad), np.asarray(velocity_rad_s), inv_mass_block
+    )

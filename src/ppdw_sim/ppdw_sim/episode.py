@@ -34,8 +34,8 @@ import pybullet as pb
 
 from ppdw_sim.body import WalkerSpec
 from ppdw_sim.config import ExperimentConfig
-from ppdw_sim.control import Compliance, Oscillator, compliant_torques_nm
-from ppdw_sim.physics import World, is_finite
+from ppdw_sim.control import Compliance, CompliantSet, Oscillator
+from ppdw_sim.physics import World
 
 FrameCallback = Callable[[float, "World", np.ndarray, np.ndarray, np.ndarray], None]
 
@@ -91,8 +91,6 @@ class Episode:
         comp_pos = [k for k, j in enumerate(joints) if isinstance(j.controller, Compliance)]
         oscillators = [joints[k].controller for k in osc_pos]
         compliances = [joints[k].controller for k in comp_pos]
-        k_el = np.array([cm.elasticity for cm in compliances])
-        c_vi = np.array([cm.viscosity for cm in compliances])
         # Mass-matrix rows of the compliant joints: 6 floating-base DOF, then revolute joints by index.
         dof = {j: n for n, j in enumerate(sorted(world.joint_index.values()))}
         all_idx = sorted(world.joint_index.values())
@@ -110,10 +108,12 @@ class Episode:
         cycle = gait.cycle_s
 
         com0 = world.com()
+        mass_frac = world.masses / world.masses.sum()
         foot_ref = world.link_com_positions()[feet]
         foot_max = 0.0
         steps = int(round(cfg.duration_s / dt))
         window_steps = max(1, int(round(term.stuck_window_s / dt)))
+        fall_z = term.fall_height_ratio * com0[2]
         q, dq, tau = world.joint_states(idx)
         if on_frame:
             on_frame(0.0, world, q, dq, tau)
@@ -121,46 +121,60 @@ class Episode:
         speed_sum = 0.0
         terminated: str | None = None
         com = com0
+        n_osc = max(1, len(osc_pos))
+        select = np.zeros((6 + len(all_idx), len(comp_rows)))
+        select[comp_rows, range(len(comp_rows))] = 1.0
+        springs = CompliantSet(compliances, dt)
+        get_states, set_motors, get_mass = (
+            pb.getJointStates,
+            pb.setJointMotorControlArray,
+            pb.calculateMassMatrix,
+        )
         k = 0
         for k in range(1, steps + 1):
             t_next = k * dt
             if comp_idx:
-                mass = np.array(pb.calculateMassMatrix(body, q[order].tolist(), physicsClientId=c))
-                block = np.linalg.inv(mass)[np.ix_(comp_rows, comp_rows)]
-                torques = compliant_torques_nm(k_el, c_vi, q[comp_pos], dq[comp_pos], block, dt)
-                pb.setJointMotorControlArray(
-                    body, comp_idx, pb.TORQUE_CONTROL, forces=torques.tolist(), physicsClientId=c
-                )
+                mass = np.array(get_mass(body, q[order].tolist(), physicsClientId=c))
+                block = np.linalg.solve(mass, select)[comp_rows]
+                torques = springs.torques_nm(q[comp_pos], dq[comp_pos], block)
+                set_motors(body, comp_idx, pb.TORQUE_CONTROL, forces=torques.tolist(), physicsClientId=c)
             if osc_idx:
-                pb.setJointMotorControlArray(
-                    body, osc_idx, pb.POSITION_CONTROL,
+                set_motors(
+                    body,
+                    osc_idx,
+                    pb.POSITION_CONTROL,
                     targetPositions=[o.target_rad(t_next) for o in oscillators],
                     targetVelocities=[o.target_velocity_rad_s(t_next) for o in oscillators],
-                    forces=forces, positionGains=pos_gains, velocityGains=vel_gains, physicsClientId=c,
+                    forces=forces,
+                    positionGains=pos_gains,
+                    velocityGains=vel_gains,
+                    physicsClientId=c,
                 )
             world.step()
-            q, dq, tau = world.joint_states(idx)
+            states = get_states(body, idx, physicsClientId=c)
+            for p in osc_pos:
+                s = states[p]
+                work_abs += abs(s[3] * s[1]) * dt
+                speed_sum += abs(s[1]) * dt / n_osc
+            q = np.array([s[0] for s in states])
+            dq = np.array([s[1] for s in states])
             positions = world.link_com_positions()
-            if not is_finite(q, dq, tau, positions):
+            com = mass_frac @ positions
+            if not (math.isfinite(work_abs) and math.isfinite(float(com.sum() + q.sum() + dq.sum()))):
                 terminated = "unstable"
                 break
-            com = world.masses @ positions / world.masses.sum()
-            if osc_pos:
-                w = np.abs(tau[osc_pos] * dq[osc_pos])
-                work_abs += float(w.sum()) * dt
-                speed_sum += float(np.abs(dq[osc_pos]).mean()) * dt
             if on_frame and k % frame_every == 0:
-                on_frame(t_next, world, q, dq, tau)
-            if com[2] < term.fall_height_ratio * com0[2]:
+                on_frame(t_next, world, q, dq, np.array([s[3] for s in states]))
+            if com[2] < fall_z:
                 terminated = "fell"
                 break
-            foot_now = positions[feet]
-            foot_max = max(foot_max, float(np.linalg.norm(foot_now - foot_ref, axis=1).max()))
+            d = positions[feet] - foot_ref
+            foot_max = max(foot_max, float((d * d).sum(axis=1).max()) ** 0.5)
             if k % window_steps == 0:
                 if foot_max <= term.stuck_distance_m:
                     terminated = "stuck"
                     break
-                foot_ref, foot_max = foot_now, 0.0
+                foot_ref, foot_max = positions[feet], 0.0
         sim_time = k * dt
         return self._result(com0, com, sim_time, work_abs, speed_sum, cycle, terminated)
 

@@ -38,7 +38,9 @@ def _v(p: np.ndarray | Sequence[float]) -> Vec3:
 def _controller(p: dict, set_name: str, actuated: bool, side: str) -> JointController:
     """Oscillator (right side in anti-phase) or spring-damper of a joint set."""
     if actuated:
-        return Oscillator(float(p[f"{set_name}.amplitude"]), float(p["cycle"]), math.pi if side == "r" else 0.0)
+        return Oscillator(
+            float(p[f"{set_name}.amplitude"]), float(p["cycle"]), math.pi if side == "r" else 0.0
+        )
     return Compliance(float(p[f"{set_name}.elasticity"]), float(p[f"{set_name}.viscosity"]))
 
 
@@ -76,7 +78,9 @@ def build_biped(family: str, p: dict, total_mass_kg: float) -> WalkerSpec:
         h, pitch = float(p[f"{name}.height"]), float(p[f"{name}.pitch"])
         centre, end = _segment(top, h, pitch, up=True)
         links.append(LinkSpec(name, "box", (s, s, h), w["torso"] * scale / 2, _v(centre), pitch))
-        joints.append(JointSpec(joint, parent, name, _v(top), axis, jset, _controller(p, jset, act[jset], "c")))
+        joints.append(
+            JointSpec(joint, parent, name, _v(top), axis, jset, _controller(p, jset, act[jset], "c"))
+        )
         top, parent, joint, jset, axis = end, name, "torso", "torso", ROLL_AXIS
     for side, sign in (("l", 1.0), ("r", -1.0)):
         top, parent = np.array([0.0, sign * LEG_Y_M, 0.0]), "hip"
@@ -104,13 +108,20 @@ def build_quadruped(family: str, p: dict, total_mass_kg: float) -> WalkerSpec:
     act = _actuation(family, p, QUADRUPED_SETS)
     w = {k: float(p[f"mass.{k}"]) for k in ("front_torso", "rear_torso", "upper_leg", "lower_leg")}
     scale = total_mass_kg / (w["front_torso"] + w["rear_torso"] + 4 * (w["upper_leg"] + w["lower_leg"]))
-    lf, lr, width, s = float(p["front_torso.length"]), float(p["rear_torso.length"]), float(p["torso.width"]), 0.1
+    lf, lr, width, s = (
+        float(p["front_torso.length"]),
+        float(p["rear_torso.length"]),
+        float(p["torso.width"]),
+        0.1,
+    )
     links = [
         LinkSpec("front_torso", "box", (lf, width, s), w["front_torso"] * scale, (lf / 2, 0.0, 0.0)),
         LinkSpec("rear_torso", "box", (lr, width, s), w["rear_torso"] * scale, (-lr / 2, 0.0, 0.0)),
     ]
     torso_ctrl = _controller(p, "torso", act["torso"], "c")
-    joints = [JointSpec("torso", "front_torso", "rear_torso", (0.0, 0.0, 0.0), ROLL_AXIS, "torso", torso_ctrl)]
+    joints = [
+        JointSpec("torso", "front_torso", "rear_torso", (0.0, 0.0, 0.0), ROLL_AXIS, "torso", torso_ctrl)
+    ]
     feet: list[str] = []
     y = width / 2 + s / 2
     for end, body, x, upper_set, lower_set in (
@@ -142,7 +153,9 @@ def _rigid_leg(links, joints, parent, top, side, p, mass_leg, mass_foot, jset, c
     size = (float(p["foot.length"]), float(p["foot.width"]), FOOT_HEIGHT_M)
     foot_centre = bottom + np.array([0.0, 0.0, -FOOT_HEIGHT_M / 2])
     links.append(LinkSpec(f"{prefix}foot_{side}", "box", size, mass_foot, _v(foot_centre)))
-    joints.append(JointSpec(f"{prefix}foot_{side}_fixed", leg, f"{prefix}foot_{side}", _v(bottom), PITCH_AXIS, "foot"))
+    joints.append(
+        JointSpec(f"{prefix}foot_{side}_fixed", leg, f"{prefix}foot_{side}", _v(bottom), PITCH_AXIS, "foot")
+    )
     return f"{prefix}foot_{side}"
 
 
@@ -165,27 +178,48 @@ def build_ppdw(family: str, p: dict, total_mass_kg: float) -> WalkerSpec:
     feet: list[str] = []
     if family == "ppdw_biped":
         h = float(p["torso.height"])
-        links.append(LinkSpec("pelvis", "cylinder", (HIP_RADIUS_M, 2 * LEG_Y_M, 0.0), 0.2 * rest, (0.0, 0.0, 0.0)))
+        links.append(
+            LinkSpec("pelvis", "cylinder", (HIP_RADIUS_M, 2 * LEG_Y_M, 0.0), 0.2 * rest, (0.0, 0.0, 0.0))
+        )
         top = np.array([0.0, 0.0, HIP_RADIUS_M])
         centre, _ = _segment(top, h, 0.0, up=True)
         links.append(LinkSpec("torso", "box", (0.1, 0.2, h), f * total_mass_kg, _v(centre)))
         joints.append(JointSpec("torso", "pelvis", "torso", _v(top), ROLL_AXIS, "torso", torso_osc))
         for side, sign in (("l", 1.0), ("r", -1.0)):
             feet.append(
-                _rigid_leg(links, joints, "pelvis", np.array([0.0, sign * LEG_Y_M, 0.0]), side, p,
-                           0.3 * rest, 0.1 * rest, "hip", hip)
+                _rigid_leg(
+                    links,
+                    joints,
+                    "pelvis",
+                    np.array([0.0, sign * LEG_Y_M, 0.0]),
+                    side,
+                    p,
+                    0.3 * rest,
+                    0.1 * rest,
+                    "hip",
+                    hip,
+                )
             )
     else:
         length = float(p["torso.length"])
         half = f * total_mass_kg / 2
         links.append(LinkSpec("front_body", "box", (length, 0.2, 0.1), half, (length / 2, 0.0, 0.0)))
         links.append(LinkSpec("rear_body", "box", (length, 0.2, 0.1), half, (-length / 2, 0.0, 0.0)))
-        joints.append(JointSpec("torso", "front_body", "rear_body", (0.0, 0.0, 0.0), ROLL_AXIS, "torso", torso_osc))
-        for body, x, jset in (("front_body", length - 0.05, "shoulder"), ("rear_body", -length + 0.05, "hip")):
+        joints.append(
+            JointSpec("torso", "front_body", "rear_body", (0.0, 0.0, 0.0), ROLL_AXIS, "torso", torso_osc)
+        )
+        for body, x, jset in (
+            ("front_body", length - 0.05, "shoulder"),
+            ("rear_body", -length + 0.05, "hip"),
+        ):
             for side, sign in (("l", 1.0), ("r", -1.0)):
                 top = np.array([x, sign * 0.15, 0.0])
                 prefix = "front_" if jset == "shoulder" else "rear_"
-                feet.append(_rigid_leg(links, joints, body, top, side, p, 0.175 * rest, 0.075 * rest, jset, hip, prefix))
+                feet.append(
+                    _rigid_leg(
+                        links, joints, body, top, side, p, 0.175 * rest, 0.075 * rest, jset, hip, prefix
+                    )
+                )
     return _finish(family, links, joints, feet, p)
 
 

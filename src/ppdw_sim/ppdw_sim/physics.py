@@ -76,13 +76,22 @@ class World:
                 self.joint_index[info[1].decode()] = i
         for link in [-1, *range(n)]:
             pb.changeDynamics(
-                self.body, link, lateralFriction=ph.friction, contactStiffness=ph.contact_stiffness_n_m,
-                contactDamping=ph.contact_damping_n_s_m, linearDamping=0.0, angularDamping=0.0,
+                self.body,
+                link,
+                lateralFriction=ph.friction,
+                contactStiffness=ph.contact_stiffness_n_m,
+                contactDamping=ph.contact_damping_n_s_m,
+                linearDamping=0.0,
+                angularDamping=0.0,
                 physicsClientId=c,
             )
         pb.changeDynamics(
-            self.plane, -1, lateralFriction=ph.friction, contactStiffness=ph.contact_stiffness_n_m,
-            contactDamping=ph.contact_damping_n_s_m, physicsClientId=c,
+            self.plane,
+            -1,
+            lateralFriction=ph.friction,
+            contactStiffness=ph.contact_stiffness_n_m,
+            contactDamping=ph.contact_damping_n_s_m,
+            physicsClientId=c,
         )
         movable = list(self.joint_index.values())
         # Free every revolute joint of pybullet's default velocity motor; controllers take over.

@@ -38,7 +38,9 @@ class SimNode(Node):
         self._episode = 0
         self._config: ExperimentConfig | None = None
         self.declare_parameter(
-            "config", "", ParameterDescriptor(type=ParameterType.PARAMETER_STRING, description="experiment YAML path")
+            "config",
+            "",
+            ParameterDescriptor(type=ParameterType.PARAMETER_STRING, description="experiment YAML path"),
         )
         self.declare_parameter(
             "genome",
@@ -51,7 +53,9 @@ class SimNode(Node):
             "realtime", False, ParameterDescriptor(description="pace the simulation at wall-clock speed")
         )
         self.declare_parameter(
-            "joint_state_rate", 50.0, ParameterDescriptor(description="joint_states rate in Hz of sim time; 0 = off")
+            "joint_state_rate",
+            50.0,
+            ParameterDescriptor(description="joint_states rate in Hz of sim time; 0 = off"),
         )
         config_path = self.get_parameter("config").value
         if config_path:
@@ -60,7 +64,9 @@ class SimNode(Node):
             except ConfigError as exc:
                 self.get_logger().error(f"config: {exc}; set a valid `config` before sending genomes")
         self.add_on_set_parameters_callback(self._on_set)
-        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE)
+        latched = QoSProfile(
+            depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL, reliability=ReliabilityPolicy.RELIABLE
+        )
         self._description_pub = self.create_publisher(String, "robot_description", latched)
         self._joint_pub = self.create_publisher(JointState, "joint_states", 10)
         self._result_pub = self.create_publisher(String, "~/result", QoSProfile(depth=100))
@@ -71,7 +77,9 @@ class SimNode(Node):
         config = self._config
         with self._lock:
             if self._busy and ("genome" in updates or "config" in updates):
-                return SetParametersResult(successful=False, reason=f"busy: episode {self._episode} is running")
+                return SetParametersResult(
+                    successful=False, reason=f"busy: episode {self._episode} is running"
+                )
             if "config" in updates:
                 try:
                     config = load_config(str(updates["config"].value))
@@ -86,7 +94,9 @@ class SimNode(Node):
                 self._config = config
                 return SetParametersResult(successful=True)
             if config is None:
-                return SetParametersResult(successful=False, reason="no config: set the `config` parameter first")
+                return SetParametersResult(
+                    successful=False, reason="no config: set the `config` parameter first"
+                )
             loci = updates["genome"].value
             try:
                 spec = decode(config.body, list(loci or []), config.total_mass_kg)
@@ -115,7 +125,9 @@ class SimNode(Node):
                     if lag > 0:
                         time.sleep(lag)
                 if rate > 0:
-                    msg = JointState(name=names, position=q.tolist(), velocity=dq.tolist(), effort=tau.tolist())
+                    msg = JointState(
+                        name=names, position=q.tolist(), velocity=dq.tolist(), effort=tau.tolist()
+                    )
                     msg.header.stamp = self.get_clock().now().to_msg()
                     msg.header.frame_id = spec.root.name
                     self._joint_pub.publish(msg)

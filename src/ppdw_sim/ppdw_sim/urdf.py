@@ -14,7 +14,12 @@ import numpy as np
 
 from ppdw_sim.body import LinkSpec, WalkerSpec
 
-COLOURS = {"torso": "0.85 0.45 0.2 1", "leg": "0.3 0.5 0.8 1", "foot": "0.25 0.25 0.25 1", "other": "0.7 0.7 0.7 1"}
+COLOURS = {
+    "torso": "0.85 0.45 0.2 1",
+    "leg": "0.3 0.5 0.8 1",
+    "foot": "0.25 0.25 0.25 1",
+    "other": "0.7 0.7 0.7 1",
+}
 
 
 def _f(x: float) -> str:
@@ -38,8 +43,12 @@ def _rpy(r: np.ndarray) -> tuple[float, float, float]:
 
 
 def _material(name: str) -> str:
-    key = "torso" if "torso" in name or "body" in name else "foot" if "foot" in name else (
-        "leg" if any(k in name for k in ("thigh", "shin", "leg")) else "other"
+    key = (
+        "torso"
+        if "torso" in name or "body" in name
+        else "foot"
+        if "foot" in name
+        else ("leg" if any(k in name for k in ("thigh", "shin", "leg")) else "other")
     )
     return f'<material name="{key}"><color rgba="{COLOURS[key]}"/></material>'
 
@@ -60,7 +69,7 @@ def _link_xml(spec: WalkerSpec, link: LinkSpec) -> str:
     ixx, iyy, izz = (float(inertia[i, i]) for i in range(3))
     return (
         f"  <link name={quoteattr(link.name)}>\n"
-        f"    <inertial>{origin}<mass value=\"{_f(link.mass_kg)}\"/>"
+        f'    <inertial>{origin}<mass value="{_f(link.mass_kg)}"/>'
         f'<inertia ixx="{_f(ixx)}" ixy="0" ixz="0" iyy="{_f(iyy)}" iyz="0" izz="{_f(izz)}"/></inertial>\n'
         f"    <visual>{origin}{_geometry(link)}{_material(link.name)}</visual>\n"
         f"    <collision>{origin}{_geometry(link)}</collision>\n"

@@ -40,11 +40,15 @@ def _resolve_config(ref: Any, base: Path) -> ExperimentConfig:
     if not isinstance(ref, str) or not ref:
         raise ValueError("genome file: 'config' must be a config path or mapping")
     path = Path(ref)
-    candidates = [path] if path.is_absolute() else [Path.cwd() / path, *[d / path for d in (base, *base.parents)]]
+    candidates = (
+        [path] if path.is_absolute() else [Path.cwd() / path, *[d / path for d in (base, *base.parents)]]
+    )
     for cand in candidates:
         if cand.is_file():
             return load_config(cand)
-    raise ValueError(f"genome file: config {ref!r} not found (looked in the working directory and above {base})")
+    raise ValueError(
+        f"genome file: config {ref!r} not found (looked in the working directory and above {base})"
+    )
 
 
 def load_genome_file(path: str | Path) -> GenomeFile:
@@ -56,7 +60,11 @@ def load_genome_file(path: str | Path) -> GenomeFile:
         raise ValueError(f"genome file not found: {p}") from None
     except (OSError, json.JSONDecodeError) as exc:
         raise ValueError(f"genome file {p}: not readable JSON: {exc}") from None
-    if not isinstance(data, dict) or "loci" not in data or ("config" not in data and "config_data" not in data):
+    if (
+        not isinstance(data, dict)
+        or "loci" not in data
+        or ("config" not in data and "config_data" not in data)
+    ):
         raise ValueError(f"genome file {p}: needs a JSON object with 'config' and 'loci'")
     try:
         config = _resolve_config(data.get("config_data") or data["config"], p.resolve().parent)
@@ -70,7 +78,9 @@ def load_genome_file(path: str | Path) -> GenomeFile:
     return GenomeFile(config, [float(x) for x in loci], extra)
 
 
-def write_genome_file(path: str | Path, config: ExperimentConfig, loci: Sequence[float], **extra: Any) -> None:
+def write_genome_file(
+    path: str | Path, config: ExperimentConfig, loci: Sequence[float], **extra: Any
+) -> None:
     """Write a genome file that `evaluate`, `sim` and the gait player read."""
     data = {"config": config.source_path or config.name, "config_data": config.to_dict(), "loci": list(loci)}
     data.update(extra)
