@@ -1,0 +1,24 @@
+# The demo: a small evolution of the one-motor biped PPDW (section 5, Fig. 13a), the walker whose
+# gait `make demo` then streams to a (mock) RC servo. Finishes in about a minute on 2 cores.
+name: demo
+description: "Demo: one-motor biped PPDW, 2 seeds x 12 generations x 24 genomes, 6 s episodes"
+body: ppdw_biped
+duration_s: 6.0
+total_mass_kg: 20.0
+physics:
+  timestep_s: 0.01
+  gravity_m_s2: 9.8
+  friction: 1.0
+  contact_stiffness_n_m: 5000.0
+  contact_damping_n_s_m: 3000.0
+  oscillator_torque_limit_nm: 100.0
+termination:
+  fall_height_ratio: 0.9
+  stuck_distance_m: 0.005
+  stuck_window_s: 1.0
+ga:
+  seeds: 2
+  generations: 12
+  population: 24
+  crossover_rate: 0.1
+  mutation_rate: 0.1

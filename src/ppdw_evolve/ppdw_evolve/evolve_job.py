@@ -1,0 +1,182 @@
+"""The evolve job behind the node: settings -> config, store, evaluator, run loop, export.
+
+No rclpy import here; the ROS backend gets the caller's node.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from ppdw_sim.config import ConfigError, ExperimentConfig, load_config
+
+from .evaluators import EvaluationError, Evaluator
+from .evolution import run_evolution
+from .export_cli import export_best
+from .progress import format_progress
+from .store import ResultsStore, StoreError
+
+log = logging.getLogger("ppdw_evolve")
+
+
+class JobError(RuntimeError):
+    """Bad settings or a failed run; the message says what to do."""
+
+
+@dataclass(frozen=True)
+class JobSettings:
+    """The evolve node's parameters (0 / "" mean: take the config's value / the default)."""
+
+    config: str = "configs/demo.yaml"
+    backend: str = "ros"
+    workers: int = 1
+    db: str = ""
+    resume: bool = False
+    scheduler_address: str = ""
+    seeds: int = 0
+    seed_offset: int = 0
+    generations: int = 0
+    population: int = 0
+    duration_s: float = 0.0
+    episode_timeout_s: float = 120.0
+    export_dir: str = ""
+    record: bool = False
+    record_dir: str = "logs"
+
+
+def effective_config(s: JobSettings) -> ExperimentConfig:
+    """The config file with the node's overrides applied."""
+    try:
+        base = load_config(s.config)
+        return base.with_overrides(
+            seeds=s.seeds or None,
+            generations=s.generations or None,
+            population=s.population or None,
+            duration_s=s.duration_s or None,
+        )
+    except ConfigError as exc:
+        raise JobError(f"config: {exc}") from None
+
+
+class EvolveJob:
+    """One evolution run; `run()` returns a summary dict, `close()` releases everything."""
+
+    def __init__(
+        self,
+        settings: JobSettings,
+        node: Any = None,
+        publish_progress: Callable | None = None,
+        publish_best: Callable | None = None,
+        on_generation: Callable | None = None,
+    ) -> None:
+        self.s = settings
+        self.node = node
+        self.publish_progress = publish_progress
+        self.publish_best = publish_best
+        self.extra_on_generation = on_generation
+        self.config = effective_config(settings)
+        self.db = Path(settings.db or f"results/{self.config.name}.sqlite")
+        self.export_dir = Path(settings.export_dir or f"results/{self.config.name}_best")
+        self.seeds = list(range(settings.seed_offset, settings.seed_offset + self.config.ga.seeds))
+        self.store: ResultsStore | None = None
+        self.evaluator: Evaluator | None = None
+        self.recorder = None
+
+    def _open_store(self) -> ResultsStore:
+        self.db.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            if self.s.resume:
+                return ResultsStore.resume(self.db, self.config)
+            return ResultsStore.create(self.db, self.config)
+        except StoreError as exc:
+            raise JobError(str(exc)) from None
+
+    def _config_file(self) -> Path:
+        """The effective config as YAML beside the db (what the sim nodes load)."""
+        path = self.db.with_suffix(".config.yaml")
+        data = self.config.to_dict()
+        data.pop("source_path", None)
+        path.write_text(yaml.safe_dump(data, sort_keys=False))
+        return path
+
+    def _make_evaluator(self) -> Evaluator:
+        s = self.s
+        if s.backend == "ros":
+            from .ros_evaluator import RosEvaluator
+
+            if self.node is None:
+                raise JobError("the ros backend needs a ROS node")
+            return RosEvaluator(self.node, str(self._config_file()), s.workers, s.episode_timeout_s)
+        from .evaluators import DaskEvaluator, LocalEvaluator
+
+        if s.backend == "local":
+            return LocalEvaluator(self.config, workers=s.workers)
+        if s.backend == "dask":
+            return DaskEvaluator(self.config, workers=s.workers, scheduler_address=s.scheduler_address or None)
+        raise JobError(f"unknown backend {s.backend!r}")
+
+    def _progress(self, info) -> None:
+        line = format_progress(info)
+        print(line, flush=True)
+        if self.publish_progress:
+            self.publish_progress(info, line)
+
+    def _on_generation(self, record) -> None:
+        if self.publish_best:
+            self.publish_best(record.seed, record.best_generation, float(record.best_result["fitness"]),
+                              list(record.best_loci))  # fmt: skip
+        if self.recorder is not None:
+            self.recorder.on_generation(self.config, record)
+        if self.extra_on_generation:
+            self.extra_on_generation(record)
+
+    def run(self) -> dict:
+        """Evolve every seed; returns where the results are and the best fitness per seed."""
+        self.store = self._open_store()
+        started = time.perf_counter()
+        try:
+            self.evaluator = self._make_evaluator()
+            if self.s.record:
+                from .run_recorder import RunRecorder
+
+                self.recorder = RunRecorder(Path(self.s.record_dir), self.config.name)
+            stop = (lambda: not self.node.context.ok()) if self.node is not None else None
+            outcome = run_evolution(
+                self.config, self.evaluator, self.store, self.seeds,
+                progress=self._progress, on_generation=self._on_generation, stop_flag=stop,
+            )  # fmt: skip
+        except EvaluationError as exc:
+            raise JobError(f"evaluation failed: {exc}") from None
+        if outcome.stopped:
+            raise KeyboardInterrupt
+        self.store.close()
+        self.store = None
+        files = export_best(self.db, self.export_dir)
+        summary = {
+            "config": self.config.name,
+            "backend": self.s.backend,
+            "workers": self.s.workers,
+            "database": str(self.db),
+            "best_genomes": [str(f) for f in files],
+            "best_fitness": {s: (b["result"]["fitness"] if b else None) for s, b in outcome.best.items()},
+            "wall_time_s": round(time.perf_counter() - started, 1),
+        }
+        if self.recorder is not None:
+            summary["log"] = [str(p) for p in self.recorder.paths()]
+        return summary
+
+    def close(self) -> None:
+        """Stop evaluators (and their sim processes), close the store and the log."""
+        for thing in (self.evaluator, self.recorder, self.store):
+            if thing is not None:
+                try:
+                    thing.close()
+                except Exception as exc:  # keep closing the rest
+                    log.warning("close failed: %r", exc)
+        self.evaluator = self.recorder = self.store = None

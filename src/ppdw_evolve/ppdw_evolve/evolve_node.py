@@ -1,0 +1,149 @@
+"""`ros2 run ppdw_evolve evolve`: the main job. Evolves walkers on a backend, stores every generation
+in SQLite, exports each seed's best genome, and reports progress on ROS topics.
+
+Topics: `~/progress` (diagnostic_msgs/DiagnosticStatus: name "seed S", message = the progress
+line, values seed/generation/generations/best/mean/worst/best_so_far/evals_per_s/eta_s) and
+`~/best` (std_msgs/Float64MultiArray: the best loci so far; layout.dim[0].label holds
+"seed=S generation=G fitness=F").
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import os
+import sys
+import threading
+
+import rclpy
+import yaml
+from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayout
+
+from .evolve_job import EvolveJob, JobError, JobSettings
+
+BACKENDS = ("ros", "local", "dask")
+
+
+class EvolveNode(Node):
+    """Maps parameters and topics onto :class:`~ppdw_evolve.evolve_job.EvolveJob`."""
+
+    def __init__(self) -> None:
+        super().__init__("evolve")
+        d = ParameterDescriptor
+        self.declare_parameter("config", "configs/demo.yaml", d(description="experiment YAML"))
+        self.declare_parameter("backend", "ros", d(description="ros | local | dask"))
+        self.declare_parameter("workers", os.cpu_count() or 1, d(description="sim nodes / processes"))
+        self.declare_parameter("db", "", d(description="SQLite file; default results/<config name>.sqlite"))
+        self.declare_parameter("resume", False, d(description="continue the run in db"))
+        self.declare_parameter("scheduler_address", "", d(description="Dask scheduler; empty = LocalCluster"))
+        self.declare_parameter("seeds", 0, d(description="number of seeds; 0 = config"))
+        self.declare_parameter("seed_offset", 0, d(description="first seed"))
+        self.declare_parameter("generations", 0, d(description="0 = config"))
+        self.declare_parameter("population", 0, d(description="0 = config"))
+        self.declare_parameter("duration_s", 0.0, d(description="episode length; 0 = config"))
+        self.declare_parameter("episode_timeout_s", 120.0, d(description="re-queue a genome after this"))
+        self.declare_parameter("export_dir", "", d(description="best genomes; default results/<name>_best"))
+        self.declare_parameter("record", False, d(description="record an MCAP log of the run"))
+        self.declare_parameter("record_dir", "logs", d(description="where MCAP logs go"))
+        self.add_on_set_parameters_callback(self._on_set)
+        self.progress_pub = self.create_publisher(DiagnosticStatus, "~/progress", 10)
+        self.best_pub = self.create_publisher(Float64MultiArray, "~/best", 10)
+
+    def _on_set(self, params) -> SetParametersResult:
+        for p in params:
+            problem = validate_parameter(p.name, p.value)
+            if problem:
+                return SetParametersResult(successful=False, reason=problem)
+        return SetParametersResult(successful=True)
+
+    def settings(self) -> JobSettings:
+        """The validated parameters."""
+        g = {f.name: self.get_parameter(f.name).value for f in dataclasses.fields(JobSettings)}
+        for name, value in g.items():
+            problem = validate_parameter(name, value)
+            if problem:
+                raise JobError(problem)
+        return JobSettings(**g)
+
+    def publish_progress(self, info, line: str) -> None:
+        """One DiagnosticStatus per generation."""
+        keys = ("seed", "generation", "generations", "best", "mean", "worst", "best_so_far", "evals_per_s", "eta_s")
+        msg = DiagnosticStatus(level=DiagnosticStatus.OK, name=f"seed {info.seed}", message=line)
+        msg.hardware_id = "ppdw_evolve"
+        msg.values = [KeyValue(key=k, value=str(getattr(info, k))) for k in keys]
+        self.progress_pub.publish(msg)
+
+    def publish_best(self, seed: int, generation: int, fitness: float, loci: list[float]) -> None:
+        """The best genome so far."""
+        label = f"seed={seed} generation={generation} fitness={fitness!r}"
+        dim = MultiArrayDimension(label=label, size=len(loci), stride=len(loci))
+        self.best_pub.publish(Float64MultiArray(layout=MultiArrayLayout(dim=[dim]), data=[float(x) for x in loci]))
+
+
+def validate_parameter(name: str, value) -> str | None:
+    """A reason string if a parameter value is invalid, else None."""
+    ints = ("workers", "seeds", "seed_offset", "generations", "population")
+    if name == "backend" and value not in BACKENDS:
+        return f"backend must be one of {list(BACKENDS)}, got {value!r}"
+    if name in ints and (not isinstance(value, int) or isinstance(value, bool)):
+        return f"{name} must be an integer, got {value!r}"
+    if name == "workers" and value < 1:
+        return f"workers must be >= 1, got {value}"
+    if name in ("seeds", "seed_offset", "generations", "population") and value < 0:
+        return f"{name} must be >= 0, got {value}"
+    if name == "population" and value == 1:
+        return "population must be >= 2"
+    if name in ("duration_s", "episode_timeout_s") and (not isinstance(value, (int, float)) or value < 0):
+        return f"{name} must be a number >= 0, got {value!r}"
+    if name == "episode_timeout_s" and value == 0:
+        return "episode_timeout_s must be > 0"
+    if name in ("config", "db", "scheduler_address", "export_dir", "record_dir") and not isinstance(value, str):
+        return f"{name} must be a string"
+    if name in ("resume", "record") and not isinstance(value, bool):
+        return f"{name} must be true or false"
+    return None
+
+
+def main(args: list[str] | None = None) -> None:
+    """Run the job once; exit status 0 on success, 2 on bad input, 130 on Ctrl-C."""
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
+    rclpy.init(args=args)
+    node = EvolveNode()
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    spinner = threading.Thread(target=executor.spin, daemon=True)
+    spinner.start()
+    status = 0
+    job = None
+    try:
+        job = EvolveJob(node.settings(), node=node, publish_progress=node.publish_progress,
+                        publish_best=node.publish_best)  # fmt: skip
+        summary = job.run()
+        print(yaml.safe_dump(summary, sort_keys=False).rstrip(), flush=True)
+    except JobError as exc:
+        node.get_logger().error(str(exc))
+        status = 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        node.get_logger().warning("interrupted: the last committed generation is kept; resume with resume:=true")
+        status = 130
+    except Exception as exc:  # report, clean up, exit non-zero: never a bare traceback
+        node.get_logger().error(f"evolve failed: {exc!r}")
+        logging.getLogger("ppdw_evolve").debug("traceback", exc_info=True)
+        status = 1
+    finally:
+        if job is not None:
+            job.close()
+        rclpy.try_shutdown()
+        executor.shutdown(timeout_sec=1.0)
+        spinner.join(timeout=2.0)
+        node.destroy_node()
+    sys.exit(status)
+
+
+if __name__ == "__main__":
+    main()
+

@@ -1,0 +1,275 @@
+"""The `ros` backend: genomes go to `sim` nodes as their `genome` parameter, results come back on
+each node's `~/result`.
+
+Nodes named `sim` already in the graph are used; with none, `workers` installed `sim` executables
+are started, each in its own namespace, and stopped on close (they also get SIGTERM if this process
+dies, through PR_SET_PDEATHSIG). Only idle nodes get work. A node that disappears or passes
+`episode_timeout_s` has its genome re-queued on another node; a genome a node refuses for any
+reason other than "busy" raises :class:`EvaluationError` with that reason.
+
+The caller owns the rclpy node and must spin it in another thread while `evaluate` runs.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import json
+import logging
+import os
+import signal
+import subprocess
+import threading
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from rcl_interfaces.srv import SetParameters
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile
+from std_msgs.msg import String
+
+from .evaluators import EvaluationError, Evaluator
+
+log = logging.getLogger(__name__)
+RECORD_ONLY_KEYS = ("loci", "config", "episode")
+PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent() -> None:  # runs in the child between fork and exec
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+    except OSError:
+        pass
+
+
+def sim_executable() -> Path:
+    """The installed `sim` executable (what `ros2 run ppdw_sim sim` starts)."""
+    from ament_index_python.packages import PackageNotFoundError, get_package_prefix
+
+    try:
+        path = Path(get_package_prefix("ppdw_sim")) / "lib" / "ppdw_sim" / "sim"
+    except PackageNotFoundError:
+        raise EvaluationError("ppdw_sim is not installed: source ros_ws/install/setup.bash") from None
+    if not path.exists():
+        raise EvaluationError(f"{path} missing: build the workspace")
+    return path
+
+
+@dataclass
+class SimWorker:
+    """One sim node: its fully qualified name, clients, and what it is doing."""
+
+    fqn: str
+    client: object
+    process: subprocess.Popen | None = None
+    busy_with: int | None = None  # genome index in flight
+    sent_at: float = 0.0
+    alive: bool = True
+    ready: bool = False
+    retry_at: float = 0.0  # after a "busy" refusal, wait before sending again
+
+
+class RosEvaluator(Evaluator):
+    """Evaluate genomes on the sim nodes of a ROS graph (see module docstring)."""
+
+    def __init__(
+        self,
+        node: Node,
+        config_path: str,
+        workers: int,
+        episode_timeout_s: float = 120.0,
+        discover_s: float = 1.5,
+        startup_timeout_s: float = 60.0,
+    ) -> None:
+        self.node = node
+        self.config_path = str(Path(config_path).resolve())
+        self.workers = workers
+        self.timeout_s = episode_timeout_s
+        self._cv = threading.Condition()
+        self._sims: dict[str, SimWorker] = {}
+        self._procs: list[subprocess.Popen] = []
+        self._results: dict[int, dict] = {}
+        self._error: str | None = None
+        self._loci: list[list[float]] = []
+        self._subs = []
+        self._queue: list[int] = []
+        found: dict[str, subprocess.Popen | None] = dict.fromkeys(self._discover(discover_s))
+        if found:
+            log.info("using %d sim node(s) found in the graph: %s", len(found), ", ".join(found))
+        else:
+            found = self._spawn(workers)
+        for fqn, proc in found.items():
+            self._attach(fqn, proc)
+        self._wait_ready(startup_timeout_s)
+
+    # ------------------------------------------------------------------ graph
+    def _discover(self, wait_s: float) -> list[str]:
+        deadline = time.monotonic() + wait_s
+        while True:
+            names = sorted(
+                (ns.rstrip("/") + "/" + name)
+                for name, ns in self.node.get_node_names_and_namespaces()
+                if name == "sim"
+            )
+            if names or time.monotonic() > deadline:
+                return names
+            time.sleep(0.1)
+
+    def _spawn(self, n: int) -> dict[str, subprocess.Popen]:
+        exe = sim_executable()
+        tag = f"ppdw_eval_{os.getpid()}"
+        out: dict[str, subprocess.Popen] = {}
+        for i in range(n):
+            ns = f"/{tag}_{i}"
+            cmd = [str(exe), "--ros-args", "-r", f"__ns:={ns}", "-p", f"config:={self.config_path}",
+                   "-p", "joint_state_rate:=0.0", "--log-level", "warn"]  # fmt: skip
+            proc = subprocess.Popen(cmd, preexec_fn=_die_with_parent, stdin=subprocess.DEVNULL)
+            self._procs.append(proc)
+            out[f"{ns}/sim"] = proc
+        log.info("started %d sim node(s): %s", n, ", ".join(out))
+        return out
+
+    def _attach(self, fqn: str, proc: subprocess.Popen | None) -> None:
+        client = self.node.create_client(SetParameters, f"{fqn}/set_parameters")
+        worker = SimWorker(fqn, client, proc)
+        self._sims[fqn] = worker
+        sub = self.node.create_subscription(
+            String, f"{fqn}/result", lambda msg, w=worker: self._on_result(w, msg), QoSProfile(depth=100)
+        )
+        self._subs.append(sub)
+
+    def _wait_ready(self, timeout_s: float) -> None:
+        deadline = time.monotonic() + timeout_s
+        for w in self._sims.values():
+            while not w.client.wait_for_service(timeout_sec=0.2):
+                if w.process is not None and w.process.poll() is not None:
+                    raise EvaluationError(f"sim {w.fqn} exited with code {w.process.returncode} at start")
+                if time.monotonic() > deadline:
+                    raise EvaluationError(f"sim {w.fqn}: no parameter service after {timeout_s:.0f} s")
+        for w in self._sims.values():
+            self._set(w, [Parameter("config", Parameter.Type.STRING, self.config_path)], self._on_config)
+        with self._cv:
+            if not self._cv.wait_for(lambda: all(w.ready for w in self._sims.values()) or self._error, timeout_s):
+                raise EvaluationError("sim nodes did not accept the config in time")
+            if self._error:
+                raise EvaluationError(self._error)
+
+    def _set(self, w: SimWorker, params: list[Parameter], done) -> None:
+        req = SetParameters.Request(parameters=[p.to_parameter_msg() for p in params])
+        future = w.client.call_async(req)
+        future.add_done_callback(lambda f, w=w: done(w, f))
+
+    def _on_config(self, w: SimWorker, future) -> None:
+        with self._cv:
+            res = future.result()
+            if res is None or not res.results[0].successful:
+                reason = res.results[0].reason if res else "no answer"
+                self._error = f"sim {w.fqn} refused config {self.config_path}: {reason}"
+            else:
+                w.ready = True
+            self._cv.notify_all()
+
+    # ------------------------------------------------------------------ evaluation
+    def _on_sent(self, w: SimWorker, index: int, future) -> None:
+        with self._cv:
+            res = future.result()
+            result = res.results[0] if res is not None else None
+            if result is not None and result.successful:
+                return
+            reason = result.reason if result is not None else "no answer"
+            if w.busy_with == index:
+                w.busy_with = None
+            if "busy" in reason:
+                self._queue.insert(0, index)
+                w.retry_at = time.monotonic() + 0.05
+            else:
+                self._error = f"sim {w.fqn} refused genome {index}: {reason}"
+            self._cv.notify_all()
+
+    def _on_result(self, w: SimWorker, msg: String) -> None:
+        with self._cv:
+            try:
+                record = json.loads(msg.data)
+            except json.JSONDecodeError:
+                log.warning("sim %s: unparsable result ignored", w.fqn)
+                return
+            index = w.busy_with
+            if "error" in record:
+                self._error = f"sim {w.fqn} failed on genome {index}: {record['error']}"
+            elif index is not None and record.get("loci") == self._loci[index]:
+                if index not in self._results:
+                    self._results[index] = {k: v for k, v in record.items() if k not in RECORD_ONLY_KEYS}
+                w.busy_with = None
+            else:  # a late answer to a genome already re-queued elsewhere
+                match = [i for i, loci in enumerate(self._loci) if loci == record.get("loci")]
+                for i in match:
+                    self._results.setdefault(i, {k: v for k, v in record.items() if k not in RECORD_ONLY_KEYS})
+                w.busy_with = None if w.busy_with is None or w.busy_with in self._results else w.busy_with
+            self._cv.notify_all()
+
+    def _check_health(self) -> None:
+        live = {ns.rstrip("/") + "/" + n for n, ns in self.node.get_node_names_and_namespaces()}
+        now = time.monotonic()
+        for w in self._sims.values():
+            dead = (w.process is not None and w.process.poll() is not None) or (
+                w.process is None and w.fqn not in live
+            )
+            if dead and w.alive:
+                log.warning("sim %s is gone; re-queueing its genome", w.fqn)
+                w.alive = False
+            timed_out = w.busy_with is not None and now - w.sent_at > self.timeout_s
+            if w.busy_with is not None and (not w.alive or timed_out):
+                if timed_out and w.alive:
+                    log.warning("sim %s passed episode_timeout_s on genome %d; re-queued", w.fqn, w.busy_with)
+                    w.alive = False  # do not trust it with more work
+                if w.busy_with not in self._results:
+                    self._queue.insert(0, w.busy_with)
+                w.busy_with = None
+
+    def evaluate(self, genomes: np.ndarray) -> list[dict]:
+        """Results in input order; blocks until every genome has a result."""
+        self._loci = np.asarray(genomes, dtype=float).tolist()
+        with self._cv:
+            self._results = {}
+            self._error = None
+            self._queue = list(range(len(self._loci)))
+        last_health = 0.0
+        while True:
+            with self._cv:
+                if self._error:
+                    raise EvaluationError(self._error)
+                if len(self._results) == len(self._loci):
+                    return [self._results[i] for i in range(len(self._loci))]
+                if not any(w.alive for w in self._sims.values()):
+                    raise EvaluationError("every sim node is gone")
+                for w in self._sims.values():
+                    if w.alive and w.busy_with is None and self._queue and time.monotonic() >= w.retry_at:
+                        index = self._queue.pop(0)
+                        if index in self._results:
+                            continue
+                        w.busy_with, w.sent_at = index, time.monotonic()
+                        param = Parameter("genome", Parameter.Type.DOUBLE_ARRAY, self._loci[index])
+                        self._set(w, [param], lambda wk, f, i=index: self._on_sent(wk, i, f))
+                self._cv.wait(timeout=0.2)
+            if time.monotonic() - last_health > 0.5:
+                with self._cv:
+                    self._check_health()
+                last_health = time.monotonic()
+            if not self.node.context.ok():
+                raise KeyboardInterrupt
+
+    def close(self) -> None:
+        """Stop the sim processes this evaluator started (SIGINT, then SIGKILL)."""
+        for p in self._procs:
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+        deadline = time.monotonic() + 5.0
+        for p in self._procs:
+            try:
+                p.wait(timeout=max(0.1, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+        self._procs.clear()
