@@ -29,7 +29,7 @@ ros_ws/install/.stamp: $(VENV)/.stamp $(PKG_SOURCES)
 build: ros_ws/install/.stamp
 
 demo: build
-	$(SETUP) && $(VPY) -m ppdw_demo
+	$(SETUP) && $(VPY) scripts/demo.py
 
 test: build
 	$(SETUP) && $(VPY) -m pytest -q tests

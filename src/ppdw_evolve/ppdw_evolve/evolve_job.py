@@ -45,6 +45,7 @@ class JobSettings:
     population: int = 0
     duration_s: float = 0.0
     episode_timeout_s: float = 120.0
+    discover_s: float = 2.0
     export_dir: str = ""
     record: bool = False
     record_dir: str = "logs"
@@ -112,7 +113,7 @@ class EvolveJob:
 
             if self.node is None:
                 raise JobError("the ros backend needs a ROS node")
-            return RosEvaluator(self.node, str(self._config_file()), s.workers, s.episode_timeout_s)
+            return RosEvaluator(self.node, str(self._config_file()), s.workers, s.episode_timeout_s, s.discover_s)
         from .evaluators import DaskEvaluator, LocalEvaluator
 
         if s.backend == "local":

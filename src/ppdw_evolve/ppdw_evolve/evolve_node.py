@@ -46,6 +46,7 @@ class EvolveNode(Node):
         self.declare_parameter("population", 0, d(description="0 = config"))
         self.declare_parameter("duration_s", 0.0, d(description="episode length; 0 = config"))
         self.declare_parameter("episode_timeout_s", 120.0, d(description="re-queue a genome after this"))
+        self.declare_parameter("discover_s", 2.0, d(description="how long to look for sim nodes in the graph"))
         self.declare_parameter("export_dir", "", d(description="best genomes; default results/<name>_best"))
         self.declare_parameter("record", False, d(description="record an MCAP log of the run"))
         self.declare_parameter("record_dir", "logs", d(description="where MCAP logs go"))
@@ -97,7 +98,7 @@ def validate_parameter(name: str, value) -> str | None:
         return f"{name} must be >= 0, got {value}"
     if name == "population" and value == 1:
         return "population must be >= 2"
-    if name in ("duration_s", "episode_timeout_s") and (not isinstance(value, (int, float)) or value < 0):
+    if name in ("duration_s", "episode_timeout_s", "discover_s") and (not isinstance(value, (int, float)) or value < 0):
         return f"{name} must be a number >= 0, got {value!r}"
     if name == "episode_timeout_s" and value == 0:
         return "episode_timeout_s must be > 0"

@@ -106,6 +106,7 @@ class RosEvaluator(Evaluator):
 
     # ------------------------------------------------------------------ graph
     def _discover(self, wait_s: float) -> list[str]:
+        """Sim nodes in the graph, waiting up to wait_s for the first and 0.5 s more for the others."""
         deadline = time.monotonic() + wait_s
         while True:
             names = sorted(
@@ -113,7 +114,9 @@ class RosEvaluator(Evaluator):
                 for name, ns in self.node.get_node_names_and_namespaces()
                 if name == "sim"
             )
-            if names or time.monotonic() > deadline:
+            if names and deadline - time.monotonic() > 0.5:
+                deadline = time.monotonic() + 0.5
+            if time.monotonic() > deadline:
                 return names
             time.sleep(0.1)
 

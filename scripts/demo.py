@@ -1,0 +1,64 @@
+"""`make demo`: the main job on embedded defaults, end to end.
+
+1. evolve the demo walker through the ROS graph (auto-started sim nodes), recording an MCAP log;
+2. export each seed's best genome and print the log's mcap_info;
+3. write the report of the run;
+4. stream the best gait to a mock RC servo for a few seconds and print what the device received.
+
+Every step runs the installed executables (what `ros2 run` starts). Old demo outputs are replaced.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+INSTALL = REPO / "ros_ws" / "install"
+
+
+def exe(pkg: str, name: str) -> str:
+    """Installed executable path."""
+    return str(INSTALL / pkg / "lib" / pkg / name)
+
+
+def run(cmd: list[str], **kw) -> subprocess.CompletedProcess:
+    """Run a step, echoing it; stop the demo on failure."""
+    print("\n$ " + " ".join(cmd), flush=True)
+    proc = subprocess.run(cmd, cwd=REPO, **kw)
+    if proc.returncode != 0:
+        sys.exit(f"demo: step failed with exit code {proc.returncode}: {' '.join(cmd)}")
+    return proc
+
+
+def main() -> None:
+    if os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE") != "LOCALHOST":
+        sys.exit("demo: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST must be set (run it with `make demo`)")
+    results, logs, reports = REPO / "results", REPO / "logs", REPO / "reports" / "demo"
+    for old in [results / "demo.sqlite", results / "demo.sqlite-wal", results / "demo.sqlite-shm"]:
+        old.unlink(missing_ok=True)
+    for d in (results / "demo_best", logs / "demo", reports):
+        shutil.rmtree(d, ignore_errors=True)
+    run([exe("ppdw_evolve", "evolve"), "--ros-args", "-p", "config:=configs/demo.yaml", "-p", "backend:=ros",
+         "-p", "db:=results/demo.sqlite", "-p", "export_dir:=results/demo_best",
+         "-p", "record:=true", "-p", "record_dir:=logs/demo"])  # fmt: skip
+    best = sorted((results / "demo_best").glob("best_seed*.json"))
+    fitness = {p.name: json.loads(p.read_text())["fitness"] for p in best}
+    top = max(best, key=lambda p: fitness[p.name])
+    for log in sorted((logs / "demo").glob("*.mcap")):
+        run([exe("ppdw_evolve", "mcap_info"), str(log)])
+    run([exe("ppdw_evolve", "report"), "--db", "results/demo.sqlite", "--out", str(reports)])
+    run([sys.executable, "-m", "ppdw_servo_bridge.demo_stream", str(top), "--seconds", "4"])
+    print("\n== demo outputs ==")
+    print(f"database     : {results / 'demo.sqlite'}")
+    print(f"best genomes : {', '.join(str(p) for p in best)}  (fitness {fitness})")
+    print(f"MCAP logs    : {logs / 'demo'}")
+    print(f"report       : {reports / 'report.md'}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,207 @@
+"""The evolve node over a real ROS graph: backends agree bit for bit, crashes resume exactly,
+sim nodes may die, bad input is refused, and no sim process outlives the node."""
+
+from __future__ import annotations
+
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from conftest import REPO, executable
+
+sys.path.insert(0, str(REPO / "src" / "ppdw_evolve"))
+
+from ppdw_evolve.store import ResultsStore  # noqa: E402
+
+TINY = ["-p", "config:=configs/demo.yaml", "-p", "seeds:=2", "-p", "generations:=3", "-p", "population:=6",
+        "-p", "duration_s:=1.5"]  # fmt: skip
+
+
+def evolve_cmd(db: Path, *extra: str) -> list[str]:
+    """Command line of the installed evolve node."""
+    return [str(executable("ppdw_evolve", "evolve")), "--ros-args", *TINY, "-p", f"db:={db}",
+            "-p", f"export_dir:={db.parent / 'best'}", *extra]  # fmt: skip
+
+
+def run_evolve(db: Path, *extra: str, timeout: float = 120.0) -> subprocess.CompletedProcess:
+    """Run evolve to completion."""
+    return subprocess.run(evolve_cmd(db, *extra), cwd=REPO, capture_output=True, text=True, timeout=timeout)
+
+
+def content(db: Path) -> dict:
+    """Every committed row except timestamps and the run's code version/start."""
+    with ResultsStore.open_readonly(db) as store:
+        return store.content()
+
+
+def sim_processes() -> list[int]:
+    """PIDs of installed sim executables started by evolve nodes of this test session."""
+    out = subprocess.run(["pgrep", "-f", "lib/ppdw_sim/sim .*__ns:=/ppdw_eval_"], capture_output=True, text=True)
+    pids = [int(p) for p in out.stdout.split()]
+    mine = []
+    for pid in pids:
+        try:
+            env = Path(f"/proc/{pid}/environ").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if f"ROS_DOMAIN_ID={os.environ['ROS_DOMAIN_ID']}".encode() in env:
+            mine.append(pid)
+    return mine
+
+
+def wait_no_sims(timeout_s: float = 10.0) -> list[int]:
+    """Wait until no sim of ours runs; returns the survivors."""
+    deadline = time.monotonic() + timeout_s
+    while (left := sim_processes()) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    return left
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory) -> dict:
+    """The tiny run on the local backend with one worker: the reference every other run must equal."""
+    db = tmp_path_factory.mktemp("ref") / "run.sqlite"
+    proc = run_evolve(db, "-p", "backend:=local", "-p", "workers:=1")
+    assert proc.returncode == 0, proc.stderr + proc.stdout
+    return content(db)
+
+
+@pytest.mark.timeout(180)
+@pytest.mark.parametrize(
+    "backend,workers", [("ros", 2), ("ros", 1), ("local", 2), ("dask", 2)], ids=lambda v: str(v)
+)
+def test_backends_bit_identical(tmp_path, reference, backend, workers):
+    db = tmp_path / "run.sqlite"
+    proc = run_evolve(db, "-p", f"backend:={backend}", "-p", f"workers:={workers}")
+    assert proc.returncode == 0, proc.stderr + proc.stdout
+    got = content(db)
+    assert got["individual"] == reference["individual"]
+    assert got["generation"] == reference["generation"]
+    assert "seed 1 gen 3/3" in proc.stdout and "evals/s" in proc.stdout
+    best = sorted((tmp_path / "best").glob("best_seed*.json"))
+    assert [p.name for p in best] == ["best_seed0.json", "best_seed1.json"]
+    assert not wait_no_sims()
+
+
+@pytest.mark.timeout(240)
+def test_kill9_then_resume_equals_uninterrupted(tmp_path, reference):
+    db = tmp_path / "run.sqlite"
+    proc = subprocess.Popen(evolve_cmd(db, "-p", "backend:=ros", "-p", "workers:=2"), cwd=REPO,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+    try:
+        deadline = time.monotonic() + 90
+        committed = 0
+        while committed < 2 and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.05)
+            if db.exists():
+                try:
+                    with sqlite3.connect(f"file:{db}?mode=ro", uri=True) as conn:
+                        committed = conn.execute("SELECT COUNT(*) FROM generation").fetchone()[0]
+                except sqlite3.Error:
+                    pass
+        assert proc.poll() is None, "run finished before it could be killed"
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(10)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert committed >= 2
+    assert not wait_no_sims(), "sim processes outlived a kill -9 of the evolve node"
+    again = run_evolve(db, "-p", "backend:=ros", "-p", "workers:=2")
+    assert again.returncode != 0 and "resume" in (again.stderr + again.stdout)
+    resumed = run_evolve(db, "-p", "backend:=ros", "-p", "workers:=2", "-p", "resume:=true")
+    assert resumed.returncode == 0, resumed.stderr + resumed.stdout
+    got = content(db)
+    assert got["individual"] == reference["individual"]
+    assert got["generation"] == reference["generation"]
+    assert got["ga_state"] == reference["ga_state"]
+
+
+def start_sim(ns: str, log: Path) -> subprocess.Popen:
+    """An external sim node in the graph (the evolve node must find and use it); waits until ready."""
+    cmd = [str(executable("ppdw_sim", "sim")), "--ros-args", "-r", f"__ns:={ns}",
+           "-p", "config:=configs/demo.yaml", "-p", "joint_state_rate:=0.0"]  # fmt: skip
+    with open(log, "w") as fh:
+        proc = subprocess.Popen(cmd, cwd=REPO, stdout=fh, stderr=subprocess.STDOUT)
+    deadline = time.monotonic() + 30
+    while "ready" not in log.read_text() and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.1)
+    assert "ready" in log.read_text(), log.read_text()
+    return proc
+
+
+@pytest.mark.timeout(180)
+def test_sim_node_killed_mid_run_loses_nothing(tmp_path):
+    longer = ("-p", "generations:=10")
+    ref = run_evolve(tmp_path / "ref" / "run.sqlite", "-p", "backend:=local", "-p", "workers:=1", *longer)
+    assert ref.returncode == 0, ref.stderr
+    sims = [start_sim("/ext_a", tmp_path / "a.log"), start_sim("/ext_b", tmp_path / "b.log")]
+    db = tmp_path / "run.sqlite"
+    try:
+        proc = subprocess.Popen(evolve_cmd(db, "-p", "backend:=ros", "-p", "episode_timeout_s:=5.0",
+                                           "-p", "discover_s:=5.0", *longer), cwd=REPO,
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)  # fmt: skip
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            time.sleep(0.05)
+            if db.exists():
+                try:
+                    with sqlite3.connect(f"file:{db}?mode=ro", uri=True) as conn:
+                        if conn.execute("SELECT COUNT(*) FROM generation").fetchone()[0] >= 1:
+                            break
+                except sqlite3.Error:
+                    pass
+        sims[0].kill()
+        out, _ = proc.communicate(timeout=120)
+        assert proc.returncode == 0, out
+        assert "found in the graph" in out and ("is gone" in out or "passed episode_timeout_s" in out), out
+        assert content(db)["individual"] == content(tmp_path / "ref" / "run.sqlite")["individual"]
+        assert sims[1].poll() is None, "the evolve node must not stop sim nodes it did not start"
+    finally:
+        for s in sims:
+            if s.poll() is None:
+                s.send_signal(signal.SIGINT)
+                try:
+                    s.wait(5)
+                except subprocess.TimeoutExpired:
+                    s.kill()
+
+
+@pytest.mark.timeout(120)
+@pytest.mark.parametrize(
+    "extra,needle",
+    [
+        (["-p", "backend:=quantum"], "backend must be one of"),
+        (["-p", "config:=configs/nope.yaml"], "config file not found"),
+        (["-p", "workers:=0"], "workers must be >= 1"),
+        (["-p", "population:=1"], "population must be >= 2"),
+    ],
+)
+def test_bad_parameters_refused(tmp_path, extra, needle):
+    proc = run_evolve(tmp_path / "x.sqlite", *extra, timeout=60)
+    assert proc.returncode != 0
+    assert needle in proc.stderr + proc.stdout
+    assert "Traceback" not in proc.stderr
+
+
+@pytest.mark.timeout(120)
+def test_sigint_stops_sims_and_keeps_committed(tmp_path):
+    db = tmp_path / "run.sqlite"
+    proc = subprocess.Popen(evolve_cmd(db, "-p", "backend:=ros", "-p", "generations:=50"), cwd=REPO,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)  # fmt: skip
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not sim_processes():
+        time.sleep(0.1)
+    time.sleep(3.0)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130, err
+    assert "resume" in err
+    assert not wait_no_sims()
+    with ResultsStore.open_readonly(db) as store:
+        assert store.last_generation(0) is not None
