@@ -92,9 +92,7 @@ class EvolveJob:
     def _open_store(self) -> ResultsStore:
         self.db.parent.mkdir(parents=True, exist_ok=True)
         try:
-            if self.s.resume:
-                return ResultsStore.resume(self.db, self.config)
-            return ResultsStore.create(self.db, self.config)
+            return ResultsStore.open_for_run(self.db, self.config, self.s.resume)
         except StoreError as exc:
             raise JobError(str(exc)) from None
 

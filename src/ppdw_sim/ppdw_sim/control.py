@@ -3,7 +3,9 @@
 An oscillator is angle-controlled: its target angle is ``amplitude * sin(2 pi t / cycle_s + phase)``.
 Contralateral oscillators are in anti-phase (phase pi on the right side) and every oscillator of a
 walker shares one cycle. A compliant joint is a spring-damper about angle 0 with ``elasticity``
-(N m/rad; the paper writes N/m) and ``viscosity`` (N m s/rad; the paper writes Ns/m).
+(N m/rad; the paper writes N/m) and ``viscosity`` (N m s/rad; the paper writes Ns/m), applied as
+a torque-limited velocity motor (:meth:`Compliance.motor_command`) so it stays stable from 1e-2
+to 1e4 at dt = 0.01 s and still carries static loads.
 
 This module is the one source of truth for the gait: the simulator and the servo gait player both
 call :meth:`Gait.targets_rad`.
@@ -42,20 +44,38 @@ class Compliance:
     elasticity: float  # N m / rad
     viscosity: float  # N m s / rad
 
-    def torque_nm(self, angle_rad: float, velocity_rad_s: float, inertia_kg_m2: float, dt_s: float) -> float:
-        """Spring-damper torque evaluated at the next state ("stable PD", Tan, Liu & Turk 2011).
+    def force_nm(self, angle_rad: float, velocity_rad_s: float) -> float:
+        """The spring-damper torque -elasticity * angle - viscosity * velocity (N m)."""
+        return -self.elasticity * angle_rad - self.viscosity * velocity_rad_s
 
-        tau = -(k (q + h dq) + c dq) / (1 + h c / I + h^2 k / I), with h = dt_s and I the joint's
-        effective inertia. It equals the explicit -k q - c dq when h -> 0 and stays bounded for
-        stiff k, c where the explicit form diverges at dt = 0.01 s.
+    def motor_command(self, angle_rad: float, velocity_rad_s: float, dt_s: float) -> tuple[float, float]:
+        """(target velocity rad/s, torque limit N m) for a velocity motor solved by the physics engine.
+
+        The spring-damper torque F = -k q - c dq is applied through the constraint solver, which
+        knows every other force on the body (gravity, contacts, other joints), so loads are met
+        exactly up to |F| and a stiff joint holds its static deflection q = load / k. The motor
+        drives toward a target it may not pass within one step, which keeps it stable at any k, c:
+        when F opposes the motion the target is 0 (F may stop the joint, never reverse it within
+        a step); otherwise the target is -q / dt (F may bring the joint back to 0, never past it).
         """
-        k, c, h, i = self.elasticity, self.viscosity, dt_s, inertia_kg_m2
-        return -(k * (angle_rad + h * velocity_rad_s) + c * velocity_rad_s) / (
-            1.0 + h * c / i + h * h * k / i
-        )
+        force = self.force_nm(angle_rad, velocity_rad_s)
+        target = 0.0 if force * velocity_rad_s < 0.0 else -angle_rad / dt_s
+        return target, abs(force)
 
 
 JointController = Oscillator | Compliance
+
+
+def compliant_motor_commands(
+    joints: list[Compliance], angle_rad: np.ndarray, velocity_rad_s: np.ndarray, dt_s: float
+) -> tuple[list[float], list[float]]:
+    """Target velocities (rad/s) and torque limits (N m) of all compliant joints (vectorized
+    :meth:`Compliance.motor_command`)."""
+    k = np.array([j.elasticity for j in joints])
+    c = np.array([j.viscosity for j in joints])
+    force = -k * angle_rad - c * velocity_rad_s
+    target = np.where(force * velocity_rad_s < 0.0, 0.0, -angle_rad / dt_s)
+    return target.tolist(), np.abs(force).tolist()
 
 
 @dataclass(frozen=True)
@@ -83,41 +103,3 @@ class Gait:
     def from_controllers(cls, controllers: dict[str, JointController]) -> Gait:
         """The gait of a walker given all its joint controllers (compliant ones are dropped)."""
         return cls({n: c for n, c in controllers.items() if isinstance(c, Oscillator)})
-
-
-class CompliantSet:
-    """All compliant joints of a walker, solved together at the next state (implicit Euler).
-
-    Solves tau = -K (q + h dq') - C dq' with dq' = dq + h A tau, where A is the compliant-joint block
-    of the inverse joint-space mass matrix (it couples the joints through the body): the matrix
-    form of :meth:`Compliance.torque_nm` (A = 1/I for one joint). Unconditionally stable for any
-    K, C >= 0, at the cost of numerical damping when h sqrt(K/I) is large.
-    """
-
-    def __init__(self, joints: list[Compliance], dt_s: float) -> None:
-        self.dt_s = dt_s
-        self.k = np.diag([j.elasticity for j in joints])
-        self.b = dt_s * self.k + np.diag([j.viscosity for j in joints])
-        self.eye = np.eye(len(joints))
-
-    def torques_nm(
-        self, angle_rad: np.ndarray, velocity_rad_s: np.ndarray, inv_mass_block: np.ndarray
-    ) -> np.ndarray:
-        """Joint torques (N m) for angles, velocities and the inverse-mass block A (1/(kg m^2))."""
-        lhs = self.eye + self.dt_s * self.b @ inv_mass_block
-        return np.linalg.solve(lhs, -self.k @ angle_rad - self.b @ velocity_rad_s)
-
-
-def compliant_torques_nm(
-    elasticity: np.ndarray,
-    viscosity: np.ndarray,
-    angle_rad: np.ndarray,
-    velocity_rad_s: np.ndarray,
-    inv_mass_block: np.ndarray,
-    dt_s: float,
-) -> np.ndarray:
-    """One-shot form of :class:`CompliantSet` (N m)."""
-    joints = [Compliance(float(k), float(c)) for k, c in zip(elasticity, viscosity, strict=True)]
-    return CompliantSet(joints, dt_s).torques_nm(
-        np.asarray(angle_rad), np.asarray(velocity_rad_s), inv_mass_block
-    )

@@ -2,7 +2,8 @@
 
 Per step (dt = physics.timestep_s, time t = k dt):
 1. read joint angles q and velocities dq;
-2. compliant joints get the stable-PD spring-damper torque (control.Compliance.torque_nm);
+2. compliant joints get their spring-damper torque through a torque-limited velocity motor
+   (control.Compliance.motor_command: solved with every other force, stable for any k, c);
    oscillators get angle control toward Gait.targets_rad(t + dt) through pybullet's constraint
    motor, limited to physics.oscillator_torque_limit_nm;
 3. step; read the motor torque tau actually applied and the new velocities.
@@ -34,7 +35,7 @@ import pybullet as pb
 
 from ppdw_sim.body import WalkerSpec
 from ppdw_sim.config import ExperimentConfig
-from ppdw_sim.control import Compliance, CompliantSet, Oscillator
+from ppdw_sim.control import Compliance, Oscillator, compliant_motor_commands
 from ppdw_sim.physics import World
 
 FrameCallback = Callable[[float, "World", np.ndarray, np.ndarray, np.ndarray], None]
@@ -91,11 +92,6 @@ class Episode:
         comp_pos = [k for k, j in enumerate(joints) if isinstance(j.controller, Compliance)]
         oscillators = [joints[k].controller for k in osc_pos]
         compliances = [joints[k].controller for k in comp_pos]
-        # Mass-matrix rows of the compliant joints: 6 floating-base DOF, then revolute joints by index.
-        dof = {j: n for n, j in enumerate(sorted(world.joint_index.values()))}
-        all_idx = sorted(world.joint_index.values())
-        order = [idx.index(j) for j in all_idx]
-        comp_rows = [6 + dof[idx[p]] for p in comp_pos]
         osc_idx = [idx[k] for k in osc_pos]
         comp_idx = [idx[k] for k in comp_pos]
         forces = [ph.oscillator_torque_limit_nm] * len(osc_idx)
@@ -122,22 +118,15 @@ class Episode:
         terminated: str | None = None
         com = com0
         n_osc = max(1, len(osc_pos))
-        select = np.zeros((6 + len(all_idx), len(comp_rows)))
-        select[comp_rows, range(len(comp_rows))] = 1.0
-        springs = CompliantSet(compliances, dt)
-        get_states, set_motors, get_mass = (
-            pb.getJointStates,
-            pb.setJointMotorControlArray,
-            pb.calculateMassMatrix,
-        )
+        get_states, set_motors = pb.getJointStates, pb.setJointMotorControlArray
         k = 0
         for k in range(1, steps + 1):
             t_next = k * dt
             if comp_idx:
-                mass = np.array(get_mass(body, q[order].tolist(), physicsClientId=c))
-                block = np.linalg.solve(mass, select)[comp_rows]
-                torques = springs.torques_nm(q[comp_pos], dq[comp_pos], block)
-                set_motors(body, comp_idx, pb.TORQUE_CONTROL, forces=torques.tolist(), physicsClientId=c)
+                targets, limits = compliant_motor_commands(compliances, q[comp_pos], dq[comp_pos], dt)
+                set_motors(
+                    body, comp_idx, pb.VELOCITY_CONTROL, targetVelocities=targets, forces=limits, physicsClientId=c
+                )
             if osc_idx:
                 set_motors(
                     body,

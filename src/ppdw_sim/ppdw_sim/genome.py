@@ -157,7 +157,9 @@ def validate_loci(body: str, loci: Sequence[float]) -> np.ndarray:
         arr = np.asarray(list(loci), dtype=float)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"loci must be a list of numbers: {exc}") from None
-    if arr.ndim != 1 or arr.size != n:
+    if arr.ndim != 1:
+        raise ValueError(f"loci must be a flat list of numbers, got an array of shape {arr.shape}")
+    if arr.size != n:
         raise ValueError(f"body {body!r} needs {n} loci, got {arr.size}")
     bad = np.flatnonzero(~np.isfinite(arr))
     if bad.size:

@@ -1,0 +1,251 @@
+"""Build ``report.md`` (+ ``report.html``, PNGs, GIF, URDF) for one results database.
+
+Which parts appear depends on the run's body family: Fig. 4 and Tables 6-8 for every run, Figs. 6-7
+for bodies with a hip joint, Table 10 and Fig. 12 for single-actuator runs. A run still in progress
+is reported as far as it got (every read is of committed generations only).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+from . import report_data as data
+from . import report_exp2 as exp2
+from . import report_figures as figs
+from . import report_markdown as md
+from . import report_paper as paper
+from .report_sim import (
+    dominant_frequency_hz,
+    plotted_joints,
+    record_trajectory,
+    render_best,
+    spectrum,
+    write_urdf,
+)
+from .robustness import ROBUST_MIN_KEPT, VARIANT_NAMES, markdown_table, run_robustness
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class ReportOptions:
+    """What to include: ``top`` walkers in Table 6, robustness checks, rendering, worker processes,
+    and a hand-written Markdown file (``notes``) placed after the run's header."""
+
+    top: int = 9
+    robustness: bool = True
+    render: bool = True
+    workers: int = 1
+    notes: str | None = None
+
+
+def _status(run: data.RunData) -> str:
+    done = run.last_generations()
+    if run.complete:
+        return "complete"
+    return (f"**in progress or stopped early**: {len(done)} of {run.config.ga.seeds} seeds started, "
+            f"{sum(done.values())} of {run.config.ga.seeds * run.config.ga.generations} seed-generations committed")  # fmt: skip
+
+
+def _header(run: data.RunData) -> list[str]:
+    i = run.info
+    lines = [f"# Report: {i['config_name']}", "",
+             f"- database: `{run.path}`", f"- body: `{run.body}`; {run.config.description}",
+             f"- code version: `{i['code_version']}`; started {i['started_at']}", f"- status: {_status(run)}",
+             "", "## Scale (ours vs the paper's)", "",
+             md.table(["", "ours", "paper"], data.scale_rows(run)), ""]  # fmt: skip
+    if data.paper_scale(run.body) is None:
+        lines += ["The paper gives no GA scale for this body family.", ""]
+    return lines
+
+
+def _fig4(run: data.RunData, out: Path) -> list[str]:
+    ref = data.paper_scale(run.body)
+    ga = run.config.ga
+    title = f"{run.info['config_name']}: {len(run.seeds)} seeds, {ga.generations} generations, {ga.population} population"
+    if ref:
+        title += f" (paper: {ref.seeds} seeds, {ref.generations} generations, {ref.population} population)"
+    figs.fig4_fitness(run.generations, out / "fig4_fitness.png", title)
+    never = [s for s, rows in run.generations.items() if rows and rows[-1]["best_fitness"] <= -1.0]
+    return ["## Fig. 4: best fitness per generation", "", md.image("fig4_fitness.png", "Fig. 4"), "",
+            f"One line per seed. Seeds whose best is still -1 (no genome completed the episode): {never or 'none'}.",
+            ""]  # fmt: skip
+
+
+def _tables678(run: data.RunData, top: int) -> list[str]:
+    rows = data.table6_rows(run.walkers, top)
+    counted = data.table_walkers(run.walkers, top)
+    sets = data.joint_sets(run.walkers[0].spec) if run.walkers else []
+    details = data.table8_details(counted)
+    return [
+        "## Table 6: the best walkers, by energy efficiency", "",
+        f"The best walker of each seed, completed episodes first, ordered by equation 3's efficiency (lower is "
+        f"better), at most {top} rows. Distance is the COG's forward displacement over {run.config.duration_s:g} s. "
+        "Efficiency = equation 2's energy per walking cycle / distance per cycle (J/m); cost of transport = "
+        "sum |tau dq| dt / (m g distance). Actuated DOFs count the paper's four types (upper and lower hip = hip).",
+        "", md.table6_ours(rows), "", "The paper's Table 6 (best 9 of 30 seeds, walking > 7 m in 10 s; its "
+        "efficiency was 'calculated with average torque 25 Nm'):", "", md.table6_paper(), "",
+        "## Table 7: compliant joints among those walkers", "",
+        f"Counted once per contralateral set, over the {len(counted)} Table 6 walkers that completed their episode "
+        "(the paper: its 9 walkers; it has no torso column).", "",
+        md.table7(data.table7_counts(counted, sets), len(counted), run.body in data.BIPED_BODIES), "",
+        "## Table 8: compliant joints classified by elasticity Ce and viscosity Cv", "",
+        "Our reading of the paper's Table 8: fixed if Ce > 100 or Cv >= 10, else free if Ce < 10, else "
+        "suspension (10 <= Ce <= 100; the paper prints 10 < Ce, Ce = 10 exactly is what a locus of 0.00 decodes "
+        "to). The paper prints no count for free joints: 3 = 14 compliant joints (Table 7) - 5 - 6. Our "
+        "coefficients are N m/rad and N m s/rad (the paper writes N/m, Ns/m) over the same 1e-2..1e4 range.", "",
+        md.table8(data.table8_counts(details)), "", md.table8_details(details), "",
+    ]  # fmt: skip
+
+
+def _figs67(run: data.RunData, active_run: data.RunData | None, out: Path) -> list[str]:
+    head = ["## Figs. 6 and 7: hip and knee angles and their spectra", ""]
+    if not run.walkers or not plotted_joints(run.walkers[0].spec):
+        return head + [f"Not applicable: the `{run.body}` body has no hip/knee joint.", ""]
+    pairs = [("compliant walker", data.best_compliant(run.walkers), run)]
+    active_src = active_run if active_run is not None else run
+    pairs.append(("active-only walker", data.best_active(active_src.walkers), active_src))
+    trajs, notes = [], []
+    for label, w, src in pairs:
+        if w is None:
+            hint = "" if active_run is not None else " (give an `exp1b_active_only` run with `--active-db`)"
+            notes.append(f"- {label}: none in this run{hint}.")
+            continue
+        name = f"{label} (seed {w.seed}, {w.actuated_type} actuated, fitness {w.fitness:.2f} m)"
+        trajs.append(record_trajectory(w.spec, src.config, name))
+        notes.append(f"- {label}: seed {w.seed} of `{src.info['config_name']}`, "
+                     f"{'completed' if w.walked else w.result.get('terminated')}, fitness {w.fitness:.2f} m.")  # fmt: skip
+    if not trajs:
+        return head + notes + [""]
+    figs.fig6_angles(trajs, out / "fig6_angles.png")
+    figs.fig7_spectra(trajs, out / "fig7_spectra.png")
+    rows = []
+    for t in trajs:
+        for joint, x in t.angles_rad.items():
+            f, a = spectrum(t.t_s, x)
+            at2 = float(a[abs(f - paper.FIG7_KNEE_PEAK_HZ).argmin()]) if len(f) else None
+            osc = None if not t.cycle_s else 1.0 / t.cycle_s
+            rows.append([t.label.split(" (")[0], joint, md.fmt(dominant_frequency_hz(t.t_s, x)), md.fmt(osc),
+                         md.fmt(None if at2 is None else float(at2) * 57.29578, 2)])  # fmt: skip
+    return (
+        head
+        + notes
+        + [
+            "",
+            md.image("fig6_angles.png", "Fig. 6"),
+            "",
+            md.image("fig7_spectra.png", "Fig. 7"),
+            "",
+            md.table(
+                [
+                    "walker",
+                    "joint",
+                    "dominant frequency (Hz)",
+                    "oscillator frequency 1/T (Hz)",
+                    "DFT amplitude at 2 Hz (deg)",
+                ],
+                rows,
+            ),
+            "",  # fmt: skip
+            "The paper (section 3.3) reads the compliant walker's knee as driven by the other joints' "
+            "oscillators (self-regulation) and its 2 Hz component as impact absorption (self-stabilization).",
+            "",
+        ]
+    )
+
+
+def _table10(run: data.RunData, out: Path) -> list[str]:
+    head = ["## Table 10 and Fig. 12: single-actuator walkers by actuated joint", ""]
+    if run.body != data.SINGLE_ACTUATOR_BODY:
+        return head + [f"Not applicable: this is a `{run.body}` run; Table 10 and Fig. 12 need the single-actuator "
+                       "experiment (`configs/exp2_single_actuator.yaml`, `configs/replicate_exp2.yaml`).", ""]  # fmt: skip
+    t10 = exp2.table10(run.walkers)
+    figs.fig12_scatter(exp2.fig12_points(run.walkers), out / "fig12_energy_distance.png")
+    return head + [
+        f"Each of the {len(run.walkers)} seeds' best walker is counted under its actuated joint (Table 9's "
+        "selection). Max distance, energy and efficiency are those of the type's best walker; energy is "
+        "equation 2 summed over its episode (energy per cycle x episode time / cycle; the paper's '6 seconds'), "
+        "efficiency = that energy / distance (= equation 3, in kJ/m).", "",
+        md.table10(t10, run.config.duration_s), "", md.image("fig12_energy_distance.png", "Fig. 12"), "",
+        "One marker per seed's best walker (hollow: it fell or got stuck; its energy is up to then); grey stars: "
+        "the paper's Table 10 best walkers. The paper places hip walkers around the centre, knee walkers around "
+        "zero, ankle walkers at the left bottom and torso walkers at the bottom.", "",
+    ]  # fmt: skip
+
+
+def _pictures(run: data.RunData, out: Path, render: bool) -> list[str]:
+    best = data.best_overall(run.walkers)
+    head = ["## Figs. 5 / 14: the best walker", ""]
+    if best is None:
+        return head + ["No generation committed yet.", ""]
+    write_urdf(best.spec, out / "best_walker.urdf", f"{run.info['config_name']}_seed{best.seed}")
+    lines = [f"Seed {best.seed}, generation {best.generation}: {best.actuated_type} actuated, fitness "
+             f"{best.fitness:.3f} m ({'completed' if best.walked else best.result.get('terminated')}). "
+             "Body: [best_walker.urdf](best_walker.urdf).", ""]  # fmt: skip
+    if render:
+        render_best(best.spec, run.config, out, "best_walker")
+        lines += [
+            md.image("best_walker_filmstrip.png", "filmstrip"),
+            "",
+            "Animation: [best_walker.gif](best_walker.gif)",
+            "",
+        ]
+    return head + lines
+
+
+def _robustness(run: data.RunData, out: Path, workers: int) -> list[str]:
+    bests = [{"seed": w.seed, "loci": w.loci, "result": w.result} for w in run.walkers]
+    rep = run_robustness(run.config, bests, run.info["config_name"], workers=workers)
+    lines = ["## Robustness of the best walkers", "",
+             "Each seed's best re-evaluated with one change at a time; cells: distance kept (perturbed / nominal "
+             "forward distance), with the termination if the perturbed run ended early. Slope runs test the COG "
+             f"height above the inclined ground. Robust: no fall and >= {ROBUST_MIN_KEPT:.0%} kept everywhere. "
+             "(`robustness --db DB` prints the same table.)", "", markdown_table(rep), ""]  # fmt: skip
+    if rep.rows:
+        figs.robustness_heatmap(
+            [r.seed for r in rep.rows],
+            list(VARIANT_NAMES),
+            rep.kept_matrix(),
+            rep.ended_matrix(),
+            out / "robustness.png",
+        )
+        lines += [md.image("robustness.png", "robustness"), ""]
+    return lines
+
+
+def build_report(
+    db: str, out: str | Path, active_db: str | None = None, options: ReportOptions | None = None
+) -> Path:
+    """Write the report for ``db`` into ``out``; returns the path of ``report.md``.
+
+    Raises StoreError/ReportError (a message for the user) for a missing, foreign or old-schema
+    database, or an ``active_db`` that is not an active-only (``biped_active``) run.
+    """
+    opt = options or ReportOptions()
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    run = data.load_run(db)
+    active = None
+    if active_db:
+        active = data.load_run(active_db)
+        if active.body != "biped_active":
+            raise data.ReportError(f"--active-db {active_db} is a `{active.body}` run; it must be an active-only "
+                                   "run (body biped_active, e.g. configs/exp1b_active_only.yaml)")  # fmt: skip
+    lines = _header(run)
+    if opt.notes:
+        try:
+            lines += [Path(opt.notes).read_text().rstrip(), ""]
+        except OSError as exc:
+            raise data.ReportError(f"cannot read --notes {opt.notes}: {exc}") from None
+    lines += _fig4(run, out) + _tables678(run, opt.top) + _figs67(run, active, out)
+    lines += _table10(run, out) + _pictures(run, out, opt.render)
+    if opt.robustness:
+        lines += _robustness(run, out, opt.workers)
+    text = "\n".join(lines) + "\n"
+    path = out / "report.md"
+    path.write_text(text)
+    (out / "report.html").write_text(md.to_html(text, f"Report: {run.info['config_name']}"))
+    log.info("report written to %s", path)
+    return path

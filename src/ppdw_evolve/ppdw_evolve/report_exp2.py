@@ -1,0 +1,56 @@
+"""Table 10 and Fig. 12 data (pure): the single-actuator experiment's best walkers by actuated joint."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from ppdw_sim.genome import SINGLE_ACTUATOR_CHOICES
+
+from . import report_paper as paper
+from .report_data import Walker, energy_episode_kj, finite
+
+
+def single_actuator_type(w: Walker) -> str:
+    """Table 9's selection (torso / hip / knee / ankle) of a single-actuator walker."""
+    return SINGLE_ACTUATOR_CHOICES[int(w.spec.parameters["actuated_set"])]
+
+
+def table10(walkers: Sequence[Walker]) -> dict[str, dict]:
+    """Table 10 per actuated type: seed count and the best (highest-fitness) walker's numbers.
+
+    ``distance_m`` / ``energy_kj`` are that walker's (energy: equation 2 summed over its episode);
+    ``efficiency_kj_per_m`` = energy_kj / distance_m (equals efficiency_paper_j_per_m / 1000).
+    """
+    out: dict[str, dict] = {}
+    for t in paper.TABLE10_TYPES:
+        group = [w for w in walkers if single_actuator_type(w) == t]
+        row: dict = {"seeds": len(group), "walked": sum(w.walked for w in group), "seed": None,
+                     "distance_m": None, "fell": None, "energy_kj": None, "efficiency_kj_per_m": None}  # fmt: skip
+        if group:
+            best = max(group, key=lambda w: (w.fitness, finite(w.result.get("distance_m")) or -math.inf))
+            d = finite(best.result.get("distance_m"))
+            e = energy_episode_kj(best.result)
+            row.update(seed=best.seed, distance_m=d, fell=not best.walked, energy_kj=e)
+            if best.walked and e is not None and d is not None and d > 0:
+                row["efficiency_kj_per_m"] = e / d
+        out[t] = row
+    return out
+
+
+def fig12_points(walkers: Sequence[Walker]) -> list[dict]:
+    """One point per seed's best: actuated type, distance (m), episode energy (kJ), completed or not."""
+    pts = []
+    for w in walkers:
+        d, e = finite(w.result.get("distance_m")), energy_episode_kj(w.result)
+        if d is not None and e is not None:
+            pts.append(
+                {
+                    "seed": w.seed,
+                    "type": single_actuator_type(w),
+                    "distance_m": d,
+                    "energy_kj": e,
+                    "walked": w.walked,
+                }
+            )
+    return pts

@@ -1,0 +1,122 @@
+"""The report's figures (matplotlib, Agg backend): Figs. 4, 6, 7 and 12 of the paper, and robustness.
+
+Every function writes one PNG and returns its path; inputs are plain data from
+:mod:`ppdw_evolve.report_data`, :mod:`ppdw_evolve.report_sim` and :mod:`ppdw_evolve.robustness`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from . import report_paper as paper  # noqa: E402
+from .report_sim import Trajectory, spectrum  # noqa: E402
+
+MARKERS = {"hip": "o", "knee": "X", "ankle": "^", "torso": "s"}
+COLOURS = {"hip": "tab:blue", "knee": "tab:red", "ankle": "tab:green", "torso": "tab:orange"}
+DPI = 110
+
+
+def _save(fig, path: Path) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
+
+
+def fig4_fitness(generations: dict[int, list[dict]], path: Path, title: str) -> Path:
+    """Fig. 4: best fitness (m) per generation, one line per seed."""
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for seed, rows in sorted(generations.items()):
+        g = [r["generation"] + 1 for r in rows]
+        ax.plot(g, [r["best_fitness"] for r in rows], lw=1, label=f"seed {seed}")
+    ax.axhline(-1.0, color="grey", lw=0.6, ls=":")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("best fitness = distance (m); -1 = fell/stuck")
+    ax.set_title(title, fontsize=9)
+    if 0 < len(generations) <= 12:
+        ax.legend(fontsize=7, ncol=2)
+    return _save(fig, path)
+
+
+def fig6_angles(trajs: Sequence[Trajectory], path: Path) -> Path:
+    """Fig. 6: hip and knee angle trajectories (deg) of each walker, one panel per joint role."""
+    roles = sorted({r for t in trajs for r in t.angles_rad}, key=lambda j: ("knee" in j, j))
+    fig, axes = plt.subplots(len(roles) or 1, 1, figsize=(7, 2.4 * max(1, len(roles))), squeeze=False)
+    for ax, joint in zip(axes[:, 0], roles, strict=False):
+        for t in trajs:
+            if joint in t.angles_rad:
+                ax.plot(t.t_s, np.degrees(t.angles_rad[joint]), lw=1, label=t.label)
+        ax.set_ylabel(f"{joint} (deg)")
+        ax.legend(fontsize=7)
+    axes[-1, 0].set_xlabel("time (s)")
+    return _save(fig, path)
+
+
+def fig7_spectra(trajs: Sequence[Trajectory], path: Path, f_max_hz: float = 5.0) -> Path:
+    """Fig. 7: DFT amplitude spectra (deg) of the hip and knee angles; the paper's 2 Hz knee peak marked."""
+    roles = sorted({r for t in trajs for r in t.angles_rad}, key=lambda j: ("knee" in j, j))
+    fig, axes = plt.subplots(len(roles) or 1, 1, figsize=(7, 2.4 * max(1, len(roles))), squeeze=False)
+    for ax, joint in zip(axes[:, 0], roles, strict=False):
+        for t in trajs:
+            if joint in t.angles_rad:
+                f, a = spectrum(t.t_s, np.degrees(t.angles_rad[joint]))
+                keep = f <= f_max_hz
+                (line,) = ax.plot(f[keep], a[keep], lw=1, label=t.label)
+                if t.cycle_s:
+                    ax.axvline(1.0 / t.cycle_s, color=line.get_color(), lw=0.6, ls="--")
+        ax.axvline(paper.FIG7_KNEE_PEAK_HZ, color="grey", lw=0.8, ls=":", label="paper: knee peak 2 Hz")
+        ax.set_ylabel(f"|DFT| {joint} (deg)")
+        ax.legend(fontsize=7)
+    axes[-1, 0].set_xlabel("frequency (Hz); dashed: oscillator frequency 1/T")
+    return _save(fig, path)
+
+
+def fig12_scatter(points: Sequence[dict], path: Path) -> Path:
+    """Fig. 12: energy (kJ, equation 2 over the episode) vs distance (m), one marker per actuated type.
+
+    Filled: completed episodes; hollow: fell/stuck (energy until the fall). Grey stars: the paper's
+    Table 10 best walker of each type.
+    """
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for t in paper.TABLE10_TYPES:
+        for walked in (True, False):
+            pts = [p for p in points if p["type"] == t and p["walked"] == walked]
+            if not pts:
+                continue
+            face = COLOURS[t] if walked else "none"
+            ax.scatter([p["distance_m"] for p in pts], [p["energy_kj"] for p in pts], marker=MARKERS[t],
+                       facecolors=face, edgecolors=COLOURS[t], s=40,
+                       label=f"{t}" + ("" if walked else " (fell)"))  # fmt: skip
+        ref = paper.TABLE10[t]
+        if ref["energy_kj"] is not None:
+            ax.scatter([ref["distance_m"]], [ref["energy_kj"]], marker="*", s=120, color="grey")
+            ax.annotate(f"paper {t}", (ref["distance_m"], ref["energy_kj"]), fontsize=7,
+                        xytext=(4, 4), textcoords="offset points")  # fmt: skip
+    ax.set_xlabel("distance travelled (m)")
+    ax.set_ylabel("energy consumption (kJ, eq. 2 over the episode)")
+    ax.legend(fontsize=7)
+    return _save(fig, path)
+
+
+def robustness_heatmap(
+    seeds: Sequence[int], variants: Sequence[str], kept: np.ndarray, ended: np.ndarray, path: Path
+) -> Path:
+    """Distance kept (variant / nominal) per seed (rows) and perturbation (columns); NaN blank, * ended early."""
+    fig, ax = plt.subplots(figsize=(2.5 + 0.9 * len(variants), 1.6 + 0.35 * max(1, len(seeds))))
+    im = ax.imshow(np.clip(kept, 0.0, 1.5), vmin=0.0, vmax=1.5, cmap="RdYlGn", aspect="auto")
+    ax.set_xticks(range(len(variants)), variants, rotation=45, ha="right", fontsize=7)
+    ax.set_yticks(range(len(seeds)), [f"seed {s}" for s in seeds], fontsize=7)
+    for (i, j), v in np.ndenumerate(kept):
+        if np.isfinite(v):
+            ax.text(j, i, f"{v:.2f}" + ("*" if ended[i, j] else ""), ha="center", va="center", fontsize=6)
+    fig.colorbar(im, ax=ax, label="distance kept (x nominal)")
+    ax.set_title("* = fell or stuck before the end", fontsize=8)
+    return _save(fig, path)

@@ -1,0 +1,103 @@
+"""Re-simulation for the report: joint-angle trajectories (Figs. 6-7), pictures (Figs. 5/14), URDF.
+
+The walkers are rebuilt from their loci (:func:`ppdw_sim.families.decode`) and run in
+:class:`ppdw_sim.episode.Episode` with the run's own config, so the trajectories are those of the
+stored evaluation (the simulation is deterministic).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from ppdw_sim.body import WalkerSpec
+from ppdw_sim.config import ExperimentConfig
+from ppdw_sim.episode import Episode
+from ppdw_sim.render import render_walk
+from ppdw_sim.urdf import to_urdf
+
+log = logging.getLogger(__name__)
+
+HIP_JOINTS = ("lower_hip_l", "hip_l", "rear_hip_l")
+"""The paper's "hip" joint of Fig. 6: the left leg's hip (biped, PPDW, quadruped)."""
+KNEE_JOINTS = ("knee_l",)
+"""The paper's "knee" joint of Fig. 6: the left knee."""
+
+
+@dataclass
+class Trajectory:
+    """Joint angles of one re-simulated walker: t (s), angles_rad[joint] (rad), the episode result."""
+
+    label: str
+    t_s: np.ndarray
+    angles_rad: dict[str, np.ndarray]
+    result: dict
+    cycle_s: float | None
+
+
+def plotted_joints(spec: WalkerSpec) -> dict[str, str]:
+    """{'hip': joint name, 'knee': joint name} for the joints this body has."""
+    names = {j.name for j in spec.movable_joints}
+    out = {}
+    for role, candidates in (("hip", HIP_JOINTS), ("knee", KNEE_JOINTS)):
+        for c in candidates:
+            if c in names:
+                out[role] = c
+                break
+    return out
+
+
+def record_trajectory(spec: WalkerSpec, config: ExperimentConfig, label: str) -> Trajectory:
+    """Re-simulate the walker and record its hip and knee angles every time step."""
+    roles = plotted_joints(spec)
+    order = [j.name for j in spec.movable_joints]
+    cols = {role: order.index(name) for role, name in roles.items()}
+    ts: list[float] = []
+    rows: list[np.ndarray] = []
+
+    def on_frame(t_s, world, q, dq, tau) -> None:
+        ts.append(t_s)
+        rows.append(np.array([q[cols[r]] for r in roles]))
+
+    result = Episode(spec, config).run(on_frame=on_frame).to_dict()
+    arr = np.array(rows) if rows else np.zeros((0, len(roles)))
+    angles = {roles[r]: arr[:, k] for k, r in enumerate(roles)}
+    return Trajectory(label, np.array(ts), angles, result, spec.gait.cycle_s)
+
+
+def spectrum(t_s: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided DFT amplitude spectrum of a uniformly sampled signal (mean removed).
+
+    Returns (frequencies Hz, amplitudes in the signal's unit): a sinusoid of amplitude A at a bin
+    frequency shows as A.
+    """
+    n = len(x)
+    if n < 2:
+        return np.zeros(0), np.zeros(0)
+    dt = float(t_s[1] - t_s[0])
+    amp = np.abs(np.fft.rfft(x - x.mean())) * 2.0 / n
+    return np.fft.rfftfreq(n, dt), amp
+
+
+def dominant_frequency_hz(t_s: np.ndarray, x: np.ndarray) -> float | None:
+    """Frequency (Hz) of the largest DFT peak above 0 Hz, None for a too-short signal."""
+    f, a = spectrum(t_s, x)
+    if len(f) < 2:
+        return None
+    return float(f[1 + int(np.argmax(a[1:]))])
+
+
+def render_best(spec: WalkerSpec, config: ExperimentConfig, out: Path, stem: str) -> tuple[Path, Path]:
+    """Filmstrip PNG and animated GIF of the walker (offscreen TinyRenderer)."""
+    gif, png = out / f"{stem}.gif", out / f"{stem}_filmstrip.png"
+    render_walk(spec, config, gif=gif, png=png)
+    return gif, png
+
+
+def write_urdf(spec: WalkerSpec, path: Path, robot_name: str) -> Path:
+    """The walker's body as URDF text."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(to_urdf(spec, robot_name=robot_name))
+    return path

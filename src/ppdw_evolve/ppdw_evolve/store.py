@@ -1,0 +1,439 @@
+"""Results that survive a crash: one SQLite database (WAL) per evolution run.
+
+Tables (schema version :data:`SCHEMA_VERSION`, kept in ``meta``):
+
+* ``run`` (one row): config name, body, config source path, full config JSON, code version, start time.
+* ``session``: one row per open for writing (new or resume) with its code version and time.
+* ``generation``: per (seed, generation): best/mean/worst fitness (m), evaluations run, wall time (s).
+* ``individual``: per (seed, generation, idx): loci JSON, parent index and copy flag, the main result
+  columns (fitness, distance_m, energy_paper_j, ...), and the whole result dict as JSON.
+* ``ga_state``: per (seed, generation): JSON the GA needs to check a resume (digest of the next
+  population).
+
+Each generation (its individuals, generation row and GA state) is committed in one transaction, so a
+crash at any moment leaves only whole generations. Open with :meth:`ResultsStore.create` (refuses a
+database that already holds a run), :meth:`ResultsStore.resume` (the stored config must equal the
+requested one), :meth:`ResultsStore.open_for_run` (either, from a ``resume`` flag) or
+:meth:`ResultsStore.open_readonly`.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import datetime as dt
+import json
+import logging
+import math
+import sqlite3
+import subprocess
+from collections.abc import Iterator, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+log = logging.getLogger(__name__)
+
+SCHEMA_VERSION = 1
+RESULT_COLUMNS = (
+    "fitness",
+    "distance_m",
+    "energy_paper_j",
+    "efficiency_paper_j_per_m",
+    "mechanical_energy_j",
+    "cost_of_transport",
+    "walking_cycle_s",
+    "angular_velocity_rad_s",
+    "terminated",
+    "sim_time_s",
+)
+"""Result keys that also get their own column in ``individual`` (all keys are in ``result`` JSON)."""
+IGNORED_CONFIG_KEYS = frozenset({"source_path"})
+"""Config keys not compared on resume (where the YAML file lives is not what the experiment is)."""
+VOLATILE_COLUMNS = {"run": ("started_at",), "generation": ("wall_time_s", "committed_at")}
+"""Columns that legitimately differ between an uninterrupted and a resumed run."""
+
+_SCHEMA = f"""
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE run (
+    id INTEGER PRIMARY KEY CHECK (id = 1), config_name TEXT NOT NULL, body TEXT, config_source TEXT,
+    config_json TEXT NOT NULL, code_version TEXT NOT NULL, started_at TEXT NOT NULL);
+CREATE TABLE session (
+    id INTEGER PRIMARY KEY AUTOINCREMENT, mode TEXT NOT NULL, code_version TEXT NOT NULL,
+    started_at TEXT NOT NULL);
+CREATE TABLE generation (
+    seed INTEGER NOT NULL, generation INTEGER NOT NULL, best_fitness REAL NOT NULL,
+    mean_fitness REAL NOT NULL, worst_fitness REAL NOT NULL, evals INTEGER NOT NULL,
+    wall_time_s REAL, committed_at TEXT NOT NULL, PRIMARY KEY (seed, generation));
+CREATE TABLE individual (
+    seed INTEGER NOT NULL, generation INTEGER NOT NULL, idx INTEGER NOT NULL, parent INTEGER,
+    copied INTEGER, loci TEXT NOT NULL, {", ".join(c + (" TEXT" if c == "terminated" else " REAL") for c in RESULT_COLUMNS)},
+    result TEXT NOT NULL, PRIMARY KEY (seed, generation, idx));
+CREATE TABLE ga_state (
+    seed INTEGER NOT NULL, generation INTEGER NOT NULL, state TEXT NOT NULL,
+    PRIMARY KEY (seed, generation));
+"""
+
+
+class StoreError(Exception):
+    """A results database cannot be used as asked (the message says why and what to do)."""
+
+
+class StoreExistsError(StoreError):
+    """The database already holds a run and resume was not requested."""
+
+
+class ConfigMismatchError(StoreError):
+    """Resume was requested with a config different from the stored one."""
+
+
+class SchemaError(StoreError):
+    """The file is not a ppdw results database of this schema version."""
+
+
+def code_version() -> str:
+    """``git describe --always --dirty --tags`` of this source tree, else the package version."""
+    here = Path(__file__).resolve().parent
+    try:
+        out = subprocess.run(
+            ["git", "-C", str(here), "describe", "--always", "--dirty", "--tags"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        )
+        if out.stdout.strip():
+            return "git:" + out.stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        pass
+    try:
+        from importlib.metadata import version
+
+        return "ppdw_evolve " + version("ppdw_evolve")
+    except Exception:  # noqa: BLE001 - any metadata failure means "unknown"
+        return "unknown"
+
+
+def config_payload(config: Any) -> dict:
+    """The JSON-safe config dict of an ExperimentConfig (``to_dict()``) or of a plain dict."""
+    d = config if isinstance(config, dict) else config.to_dict()
+    return json.loads(json.dumps(d, sort_keys=True))
+
+
+def _diff(a: Any, b: Any, path: str = "") -> list[str]:
+    """Dotted paths where two JSON values differ (ignoring :data:`IGNORED_CONFIG_KEYS` at top level)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        out: list[str] = []
+        for key in sorted(set(a) | set(b)):
+            if not path and key in IGNORED_CONFIG_KEYS:
+                continue
+            sub = f"{path}.{key}" if path else str(key)
+            if key not in a or key not in b:
+                out.append(
+                    f"{sub} (stored {a.get(key, '<missing>')!r}, requested {b.get(key, '<missing>')!r})"
+                )
+            else:
+                out.extend(_diff(a[key], b[key], sub))
+        return out
+    return [] if a == b else [f"{path} (stored {a!r}, requested {b!r})"]
+
+
+def _now() -> str:
+    return dt.datetime.now(dt.UTC).isoformat(timespec="milliseconds")
+
+
+def _num(value: Any) -> Any:
+    """A result value for an SQL column: numbers as float (NaN becomes NULL), strings/None as is."""
+    if value is None or isinstance(value, str):
+        return value
+    if isinstance(value, bool):
+        return float(value)
+    x = float(value)
+    return None if math.isnan(x) else x
+
+
+class ResultsStore:
+    """One results database; use the ``create`` / ``resume`` / ``open_readonly`` constructors."""
+
+    def __init__(self, path: Path, conn: sqlite3.Connection, readonly: bool) -> None:
+        """Wrap an open connection (use the class-method constructors instead)."""
+        self.path = path
+        self.readonly = readonly
+        self._conn = conn
+
+    # --------------------------------------------------------------------------- opening
+    @classmethod
+    def create(cls, path: str | Path, config: Any) -> ResultsStore:
+        """A new run in ``path``; refuses (StoreExistsError) if the database already holds a run."""
+        store = cls._open_rw(Path(path))
+        if store._has_run():
+            info = store.run_info()
+            n = store._conn.execute("SELECT COUNT(*) FROM generation").fetchone()[0]
+            store.close()
+            raise StoreExistsError(
+                f"{path} already holds run '{info['config_name']}' (started {info['started_at']}, "
+                f"{n} generations committed); resume it (resume:=true) or choose another db"
+            )
+        payload = config_payload(config)
+        name, body, source = (
+            payload.get(k, getattr(config, k, None)) for k in ("name", "body", "source_path")
+        )
+        version, now = code_version(), _now()
+        row = (str(name), body, None if source is None else str(source), json.dumps(payload, sort_keys=True))
+        with store._transaction():
+            store._conn.execute("INSERT INTO run VALUES (1, ?, ?, ?, ?, ?, ?)", (*row, version, now))
+            store._conn.execute(
+                "INSERT INTO session (mode, code_version, started_at) VALUES ('new', ?, ?)", (version, now)
+            )
+        log.info("results database %s: new run '%s' (%s)", path, name, version)
+        return store
+
+    @classmethod
+    def resume(cls, path: str | Path, config: Any) -> ResultsStore:
+        """Continue the run in ``path``; ConfigMismatchError unless its config equals ``config``."""
+        path = Path(path)
+        if not path.exists():
+            raise StoreError(f"cannot resume: {path} does not exist")
+        store = cls._open_rw(path)
+        if not store._has_run():
+            store.close()
+            raise StoreError(f"cannot resume: {path} holds no run")
+        diffs = _diff(store.config_dict(), config_payload(config))
+        if diffs:
+            store.close()
+            raise ConfigMismatchError(
+                f"cannot resume {path}: the requested config differs from the stored one in "
+                + "; ".join(diffs[:10])
+                + (f" and {len(diffs) - 10} more" if len(diffs) > 10 else "")
+            )
+        with store._transaction():
+            store._conn.execute(
+                "INSERT INTO session (mode, code_version, started_at) VALUES ('resume', ?, ?)",
+                (code_version(), _now()),
+            )
+        log.info("results database %s: resuming run '%s'", path, store.run_info()["config_name"])
+        return store
+
+    @classmethod
+    def open_for_run(cls, path: str | Path, config: Any, resume: bool) -> ResultsStore:
+        """``resume`` if asked and there is a run to resume, else ``create`` (which refuses an existing run).
+
+        With ``resume`` and no run yet (no file, or killed before the run row was written) a new run starts.
+        """
+        if resume and Path(path).exists():
+            with contextlib.closing(cls._open_rw(Path(path))) as probe:
+                has_run = probe._has_run()
+            if has_run:
+                return cls.resume(path, config)
+        if resume:
+            log.info("results database %s: nothing to resume, starting a new run", path)
+        return cls.create(path, config)
+
+    @classmethod
+    def open_readonly(cls, path: str | Path) -> ResultsStore:
+        """Open for reading (reports, export); StoreError if missing or not a results database."""
+        path = Path(path)
+        if not path.is_file():
+            raise StoreError(f"results database {path} does not exist")
+        conn = sqlite3.connect(f"file:{path.resolve()}?mode=ro", uri=True)
+        store = cls(path, conn, readonly=True)
+        store._check_schema(allow_empty=False)
+        if not store._has_run():
+            store.close()
+            raise StoreError(f"{path} holds no run")
+        return store
+
+    @classmethod
+    def _open_rw(cls, path: Path) -> ResultsStore:
+        if path.parent and not path.parent.exists():
+            path.parent.mkdir(parents=True, exist_ok=True)
+        conn = sqlite3.connect(str(path), timeout=30.0, isolation_level=None)
+        store = cls(path, conn, readonly=False)
+        try:
+            conn.execute("PRAGMA journal_mode=WAL")
+            conn.execute("PRAGMA synchronous=FULL")
+            if store._check_schema(allow_empty=True) is None:
+                conn.executescript(
+                    f"BEGIN IMMEDIATE;{_SCHEMA}INSERT INTO meta VALUES ('schema_version', '{SCHEMA_VERSION}');COMMIT;"
+                )
+        except BaseException:
+            conn.close()
+            raise
+        return store
+
+    def _check_schema(self, allow_empty: bool) -> int | None:
+        """The schema version; None for an empty database (only if ``allow_empty``)."""
+        try:
+            tables = {r[0] for r in self._conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+        except sqlite3.DatabaseError as exc:
+            self.close()
+            raise SchemaError(f"{self.path} is not an SQLite database: {exc}") from exc
+        if not tables and allow_empty:
+            return None
+        if "meta" not in tables:
+            self.close()
+            raise SchemaError(f"{self.path} is not a ppdw results database (no meta table)")
+        row = self._conn.execute("SELECT value FROM meta WHERE key='schema_version'").fetchone()
+        if row is None or row[0] != str(SCHEMA_VERSION):
+            found = "none" if row is None else row[0]
+            self.close()
+            raise SchemaError(
+                f"{self.path} has results schema version {found}; this ppdw_evolve reads version "
+                f"{SCHEMA_VERSION} (use the matching ppdw version, or start a new database)"
+            )
+        return SCHEMA_VERSION
+
+    @contextlib.contextmanager
+    def _transaction(self) -> Iterator[None]:
+        """BEGIN IMMEDIATE ... COMMIT, or ROLLBACK on any exception."""
+        self._conn.execute("BEGIN IMMEDIATE")
+        try:
+            yield
+        except BaseException:
+            self._conn.execute("ROLLBACK")
+            raise
+        self._conn.execute("COMMIT")
+
+    def _has_run(self) -> bool:
+        return self._conn.execute("SELECT COUNT(*) FROM run").fetchone()[0] > 0
+
+    def close(self) -> None:
+        """Close the connection (idempotent)."""
+        self._conn.close()
+
+    def __enter__(self) -> ResultsStore:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # --------------------------------------------------------------------------- writing
+    def commit_generation(
+        self,
+        seed: int,
+        generation: int,
+        loci: np.ndarray,
+        results: Sequence[dict],
+        *,
+        parents: Sequence[int] | None = None,
+        copied: Sequence[bool] | None = None,
+        ga_state: dict | None = None,
+        evals: int | None = None,
+        wall_time_s: float | None = None,
+    ) -> None:
+        """Write one whole generation of one seed atomically (all rows or none).
+
+        ``generation`` must follow the seed's last committed one (0 for a new seed).
+        """
+        if self.readonly:
+            raise StoreError(f"{self.path} is open read-only")
+        loci = np.asarray(loci, dtype=np.float64)
+        if loci.ndim != 2 or loci.shape[0] != len(results):
+            raise ValueError(f"commit_generation: {loci.shape} loci for {len(results)} results")
+        fitness = np.array([float(r["fitness"]) for r in results])
+        conn = self._conn
+        with self._transaction():
+            last = self.last_generation(seed)
+            expected = 0 if last is None else last + 1
+            if generation != expected:
+                raise StoreError(f"seed {seed}: committing generation {generation}, expected {expected}")
+            rows = [
+                (seed, generation, i, None if parents is None else int(parents[i]),
+                 None if copied is None else int(bool(copied[i])), json.dumps(genome.tolist()),
+                 *(_num(res.get(c)) for c in RESULT_COLUMNS), json.dumps(res, sort_keys=True))
+                for i, (genome, res) in enumerate(zip(loci, results, strict=True))
+            ]  # fmt: skip
+            marks = ", ".join("?" * (6 + len(RESULT_COLUMNS) + 1))
+            conn.executemany(f"INSERT INTO individual VALUES ({marks})", rows)
+            stats = (float(fitness.max()), float(fitness.mean()), float(fitness.min()))
+            n_evals = len(results) if evals is None else int(evals)
+            conn.execute(
+                "INSERT INTO generation VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                (seed, generation, *stats, n_evals, wall_time_s, _now()),
+            )
+            if ga_state is not None:
+                conn.execute(
+                    "INSERT INTO ga_state VALUES (?, ?, ?)",
+                    (seed, generation, json.dumps(ga_state, sort_keys=True)),
+                )
+
+    # --------------------------------------------------------------------------- reading
+    def run_info(self) -> dict:
+        """The run row: config_name, body, config_source, config (dict), code_version, started_at."""
+        row = self._conn.execute(
+            "SELECT config_name, body, config_source, config_json, code_version, started_at FROM run"
+        ).fetchone()
+        if row is None:
+            raise StoreError(f"{self.path} holds no run")
+        keys = ("config_name", "body", "config_source", "config", "code_version", "started_at")
+        info = dict(zip(keys, row, strict=True))
+        info["config"] = json.loads(info["config"])
+        return info
+
+    def config_dict(self) -> dict:
+        """The stored config (the ``to_dict()`` it was created with)."""
+        return self.run_info()["config"]
+
+    def seeds(self) -> list[int]:
+        """Seeds with at least one committed generation, ascending."""
+        return [r[0] for r in self._conn.execute("SELECT DISTINCT seed FROM generation ORDER BY seed")]
+
+    def last_generation(self, seed: int) -> int | None:
+        """The seed's last committed generation index, None if it has none."""
+        row = self._conn.execute("SELECT MAX(generation) FROM generation WHERE seed=?", (seed,)).fetchone()
+        return row[0]
+
+    def population(self, seed: int, generation: int) -> tuple[np.ndarray, list[dict]]:
+        """Loci (population, n_loci) and result dicts of one committed generation, by index."""
+        rows = self._conn.execute(
+            "SELECT loci, result FROM individual WHERE seed=? AND generation=? ORDER BY idx",
+            (seed, generation),
+        ).fetchall()
+        if not rows:
+            raise StoreError(f"{self.path}: no generation {generation} for seed {seed}")
+        return np.array([json.loads(r[0]) for r in rows], dtype=np.float64), [json.loads(r[1]) for r in rows]
+
+    def generation_rows(self, seed: int | None = None) -> list[dict]:
+        """Generation rows (seed, generation, best/mean/worst_fitness, evals, wall_time_s, committed_at)."""
+        cur = self._conn.execute(
+            "SELECT * FROM generation"
+            + ("" if seed is None else " WHERE seed=?")
+            + " ORDER BY seed, generation",
+            () if seed is None else (seed,),
+        )
+        names = [d[0] for d in cur.description]
+        return [dict(zip(names, r, strict=True)) for r in cur]
+
+    def ga_state(self, seed: int, generation: int) -> dict | None:
+        """The GA state stored with a generation, None if there is none."""
+        row = self._conn.execute(
+            "SELECT state FROM ga_state WHERE seed=? AND generation=?", (seed, generation)
+        ).fetchone()
+        return None if row is None else json.loads(row[0])
+
+    def best_individual(self, seed: int) -> dict | None:
+        """Best individual of a seed over all generations (ties: earliest generation, lowest index).
+
+        Returns ``{"seed", "generation", "index", "loci", "result"}`` or None if the seed has none.
+        """
+        row = self._conn.execute(
+            "SELECT generation, idx, loci, result FROM individual WHERE seed=? "
+            "ORDER BY fitness DESC, generation ASC, idx ASC LIMIT 1",
+            (seed,),
+        ).fetchone()
+        if row is None:
+            return None
+        loci, result = json.loads(row[2]), json.loads(row[3])
+        return {"seed": seed, "generation": row[0], "index": row[1], "loci": loci, "result": result}
+
+    def content(self) -> dict[str, list[tuple]]:
+        """Every table's rows in key order without :data:`VOLATILE_COLUMNS` or sessions (for comparisons)."""
+        out: dict[str, list[tuple]] = {}
+        for table in ("meta", "run", "generation", "individual", "ga_state"):
+            cols = [r[1] for r in self._conn.execute(f"PRAGMA table_info({table})")]
+            keep = [c for c in cols if c not in VOLATILE_COLUMNS.get(table, ())]
+            order = ", ".join(str(i + 1) for i in range(min(3, len(keep))))
+            out[table] = self._conn.execute(
+                f"SELECT {', '.join(keep)} FROM {table} ORDER BY {order}"
+            ).fetchall()
+        return out

@@ -1,0 +1,111 @@
+"""Evaluators: local pool (1 and 2 workers) and Dask give bit-identical results, in input order."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from ppdw_evolve.evaluators import DaskEvaluator, EvaluationError, LocalEvaluator, make_evaluator
+from ppdw_evolve.evolution import run_evolution
+from ppdw_evolve.ga import ElitistGA
+from ppdw_evolve.store import ResultsStore
+from test_evaluators_fakes import N_LOCI, FakeConfig, failing_eval, fake_eval, jittery_eval, no_fitness_eval
+
+CONFIG = FakeConfig().with_ga(population=8, generations=4)
+SEEDS = [0, 3]
+
+
+@pytest.fixture(scope="module")
+def dask_evaluator():
+    with DaskEvaluator(CONFIG, jittery_eval, workers=2) as ev:
+        ev.warm_up()
+        yield ev
+
+
+def genomes(n=16, seed=1) -> np.ndarray:
+    return ElitistGA(N_LOCI, n, 0.1, 0.1, seed).ask()
+
+
+def evolve(evaluator, path) -> tuple[dict, dict]:
+    with ResultsStore.create(path, CONFIG) as store:
+        outcome = run_evolution(CONFIG, evaluator, store, SEEDS, n_loci=N_LOCI)
+        return store.content(), outcome.best
+
+
+def test_local_1_and_2_workers_and_dask_give_identical_runs(tmp_path, dask_evaluator):
+    with (
+        LocalEvaluator(CONFIG, jittery_eval, workers=1) as one,
+        LocalEvaluator(CONFIG, jittery_eval, workers=2) as two,
+    ):
+        ref_content, ref_best = evolve(one, tmp_path / "one.sqlite")
+        two_content, two_best = evolve(two, tmp_path / "two.sqlite")
+    dask_content, dask_best = evolve(dask_evaluator, tmp_path / "dask.sqlite")
+    assert len(ref_content["individual"]) == len(SEEDS) * 4 * 8
+    assert two_content == ref_content
+    assert dask_content == ref_content
+    assert two_best == ref_best == dask_best
+    assert ref_best[0]["loci"] != ref_best[3]["loci"]
+
+
+def test_results_are_in_input_order_for_every_backend(dask_evaluator):
+    g = genomes()
+    expected = [fake_eval(CONFIG, row) for row in g.tolist()]
+    assert len({r["fitness"] for r in expected}) == len(g)
+    with LocalEvaluator(CONFIG, jittery_eval, workers=2) as pool:
+        assert pool.evaluate(g) == expected
+        assert pool.evaluate(g[::-1]) == expected[::-1]
+    assert dask_evaluator.evaluate(g) == expected
+    assert make_evaluator("local", CONFIG, fake_eval, workers=1).evaluate(g) == expected
+
+
+def test_pool_single_worker_can_run_out_of_process():
+    g = genomes(4)
+    with LocalEvaluator(CONFIG, fake_eval, workers=1, in_process_single=False) as ev:
+        assert ev.evaluate(g) == [fake_eval(CONFIG, row) for row in g.tolist()]
+        assert ev._pool is not None
+
+
+def test_warm_up_starts_every_local_worker():
+    with LocalEvaluator(CONFIG, fake_eval, workers=2) as ev:
+        ev.warm_up()
+        assert len(ev._pool._processes) == 2
+
+
+def failing_batch() -> tuple[np.ndarray, int]:
+    g = genomes(6)
+    g[4, 0] = 0.5
+    g[5, 0] = 0.5
+    return g, 4
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_local_failure_names_the_genome(workers):
+    g, bad = failing_batch()
+    with LocalEvaluator(CONFIG, failing_eval, workers=workers) as ev:
+        with pytest.raises(EvaluationError, match=f"genome {bad} failed.*simulated failure"):
+            ev.evaluate(g)
+
+
+def test_dask_on_a_given_scheduler_and_failure_names_the_genome(dask_evaluator):
+    g, bad = failing_batch()
+    g[5, 0] = 0.0  # one failing genome only: Dask reports whichever error arrives first
+    address = dask_evaluator._client.scheduler.address
+    with DaskEvaluator(CONFIG, failing_eval, scheduler_address=address) as ev:
+        assert ev.workers == 2 and ev._cluster is None
+        assert ev.evaluate(g[:4]) == [fake_eval(CONFIG, row) for row in g[:4].tolist()]
+        with pytest.raises(EvaluationError, match=f"genome {bad} failed.*simulated failure"):
+            ev.evaluate(g)
+    assert dask_evaluator.evaluate(g[:1]) == [fake_eval(CONFIG, g[0].tolist())]
+
+
+def test_result_without_fitness_is_an_error():
+    with pytest.raises(EvaluationError, match="genome 0: result is not a dict with 'fitness'"):
+        LocalEvaluator(CONFIG, no_fitness_eval).evaluate(genomes(2))
+
+
+def test_bad_arguments_are_refused():
+    with pytest.raises(ValueError, match="workers must be an integer >= 1, got 0"):
+        LocalEvaluator(CONFIG, fake_eval, workers=0)
+    with pytest.raises(ValueError, match="unknown evaluator backend 'ros2'"):
+        make_evaluator("ros2", CONFIG, fake_eval)
+    with pytest.raises(ValueError, match=r"genomes must be 2-D.*\(6,\)"):
+        LocalEvaluator(CONFIG, fake_eval).evaluate(np.zeros(6))

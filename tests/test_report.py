@@ -1,0 +1,200 @@
+"""The report CLI on tiny real runs (local backend): every figure file exists, every table has its rows."""
+
+from __future__ import annotations
+
+import re
+import sqlite3
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+from ppdw_evolve.evolve_job import EvolveJob, JobSettings
+from ppdw_evolve.report_data import compliant_sets, load_run
+from ppdw_evolve.store import ResultsStore
+from ppdw_sim.families import decode
+
+from ppdw_evolve import report_cli
+
+REPO = Path(__file__).resolve().parents[1]
+FIGURES = ("fig4_fitness.png", "fig6_angles.png", "fig7_spectra.png", "fig12_energy_distance.png",
+           "best_walker_filmstrip.png", "robustness.png")  # fmt: skip
+
+
+class _Stop(Exception):
+    pass
+
+
+def tiny_run(
+    db: Path, config: str, seeds: int = 3, generations: int = 3, population: int = 6, on_gen=None
+) -> Path:
+    """A real evolution with the local backend: tiny GA, 0.4 s episodes (some random walkers survive)."""
+    job = EvolveJob(
+        JobSettings(
+            config=str(REPO / config),
+            backend="local",
+            workers=1,
+            db=str(db),
+            seeds=seeds,
+            generations=generations,
+            population=population,
+            duration_s=0.4,
+            export_dir=str(db.parent / (db.stem + "_best")),
+        ),  # fmt: skip
+        on_generation=on_gen,
+    )
+    try:
+        job.run()
+    finally:
+        job.close()
+    return db
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory) -> dict[str, Path]:
+    d = tmp_path_factory.mktemp("runs")
+    return {
+        "exp2": tiny_run(d / "exp2.sqlite", "configs/exp2_single_actuator.yaml"),
+        "active": tiny_run(
+            d / "active.sqlite", "configs/exp1b_active_only.yaml", seeds=2, generations=2, population=4
+        ),
+    }
+
+
+def tables(md: str) -> dict[str, list[list[str]]]:
+    """Markdown tables by the heading above them (a second table under one heading gets ' #2')."""
+    out: dict[str, list[list[str]]] = {}
+    heading, rows = "", None
+    for line in md.splitlines() + [""]:
+        if line.startswith("#"):
+            heading = line.lstrip("#").strip()
+        if line.startswith("|"):
+            if rows is None:
+                rows = []
+            if not re.fullmatch(r"\|(---\|)+", line):
+                rows.append([c.strip() for c in line.strip("|").split("|")])
+        elif rows is not None:
+            key = heading
+            n = 2
+            while key in out:
+                key, n = f"{heading} #{n}", n + 1
+            out[key] = rows[1:]  # drop the header row
+            rows = None
+    return out
+
+
+def test_report_from_tiny_real_run(runs, tmp_path, capsys):
+    out = tmp_path / "report"
+    assert (
+        report_cli.main(["--db", str(runs["exp2"]), "--out", str(out), "--active-db", str(runs["active"])])
+        == 0
+    )
+    assert str(out / "report.md") in capsys.readouterr().out
+    for name in FIGURES:
+        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+    assert (out / "best_walker.gif").read_bytes()[:6] in (b"GIF89a", b"GIF87a")
+    assert ET.fromstring((out / "best_walker.urdf").read_text()).tag == "robot"
+    md = (out / "report.md").read_text()
+    for name in (*FIGURES, "best_walker.gif", "best_walker.urdf"):
+        assert f"({name})" in md, name
+    assert "<table>" in (out / "report.html").read_text()
+
+    with ResultsStore.open_readonly(runs["exp2"]) as store:
+        bests = [store.best_individual(s) for s in store.seeds()]
+    completed = [b for b in bests if b["result"]["terminated"] is None]
+    assert completed, "the tiny run should have at least one walker that completes 0.4 s"
+    t = tables(md)
+    assert [r[0] for r in t["Scale (ours vs the paper's)"]][:3] == ["seeds", "generations", "population"]
+    assert t["Scale (ours vs the paper's)"][0][1:] == ["3", "100"]
+    # Table 6: one row per seed (3 < --top 9), completed walkers first, then the paper's 9 rows.
+    t6 = t["Table 6: the best walkers, by energy efficiency"]
+    assert len(t6) == 3 and {int(r[1]) for r in t6} == {0, 1, 2}
+    assert [r[-1] for r in t6[: len(completed)]] == ["completed"] * len(completed)
+    best = max(completed, key=lambda b: b["result"]["fitness"])
+    assert f"{best['result']['distance_m']:.2f}" in [r[3] for r in t6]
+    assert len(t["Table 6: the best walkers, by energy efficiency #2"]) == 9
+    assert t["Table 6: the best walkers, by energy efficiency #2"][0][:2] == ["09", "13.0"]
+    # Table 7: the five biped joint sets + total, counted over the completed walkers (re-decoded here).
+    t7 = t["Table 7: compliant joints among those walkers"]
+    assert [r[0] for r in t7] == ["torso", "upper_hip", "lower_hip", "knee", "ankle", "total"]
+    specs = [decode("biped_single_actuator", b["loci"]) for b in completed]
+    n_compliant = sum(len(compliant_sets(s)) for s in specs)
+    assert int(t7[-1][1]) == n_compliant and t7[-1][2] == "14"
+    assert [r[2] for r in t7[:-1]] == ["-", "4", "1", "7", "2"]
+    # Table 8: three classes (paper 3 inferred / 5 / 6) and one detail row per compliant set.
+    t8 = t["Table 8: compliant joints classified by elasticity Ce and viscosity Cv"]
+    assert [r[0] for r in t8] == ["free", "suspension", "fixed"]
+    assert [r[3] for r in t8] == ["3 (inferred)", "5", "6"]
+    assert sum(int(r[2]) for r in t8) == n_compliant
+    assert len(t["Table 8: compliant joints classified by elasticity Ce and viscosity Cv #2"]) == max(
+        1, n_compliant
+    )
+    # Figs. 6-7: both walkers' hip and knee.
+    t67 = t["Figs. 6 and 7: hip and knee angles and their spectra"]
+    assert [(r[0], r[1]) for r in t67] == [("compliant walker", "lower_hip_l"), ("compliant walker", "knee_l"),
+                                           ("active-only walker", "lower_hip_l"), ("active-only walker", "knee_l")]  # fmt: skip
+    # Table 10: four types, seeds add up to the run's seeds; the paper's numbers beside.
+    t10 = t["Table 10 and Fig. 12: single-actuator walkers by actuated joint"]
+    assert [r[0] for r in t10] == ["hip", "knee", "ankle", "torso"]
+    assert sum(int(r[1].split()[0]) for r in t10) == 3
+    assert [r[2] for r in t10] == ["56", "3", "12", "29"]
+    assert t10[0][-1] == "39.4" and t10[1][5] == "0.48 (fall)"
+    # Robustness: one row per completed seed.
+    assert len(t["Robustness of the best walkers"]) == len(completed)
+
+
+def test_report_on_run_in_progress_and_other_experiment(runs, tmp_path):
+    def stop_after_first(record):
+        if record.generation >= 1:
+            raise _Stop
+
+    db = tmp_path / "partial.sqlite"
+    with pytest.raises(_Stop):
+        tiny_run(
+            db,
+            "configs/exp2_single_actuator.yaml",
+            seeds=2,
+            generations=4,
+            population=4,
+            on_gen=stop_after_first,
+        )
+    run = load_run(str(db))
+    assert not run.complete and run.last_generations() == {0: 2}
+    out = tmp_path / "partial"
+    notes = tmp_path / "notes.md"
+    notes.write_text("## Our notes\n\nWritten by hand.\n")
+    args = ["--db", str(db), "--out", str(out), "--no-render", "--no-robustness", "--notes", str(notes)]
+    assert report_cli.main(args) == 0
+    md = (out / "report.md").read_text()
+    assert "in progress or stopped early" in md and "1 of 2 seeds started" in md
+    assert md.index("## Our notes") < md.index("## Fig. 4")
+    assert not (out / "best_walker.gif").exists() and (out / "best_walker.urdf").exists()
+    # An active-only run reported on its own: no Table 10 (not a single-actuator run).
+    out2 = tmp_path / "active"
+    assert report_cli.main(["--db", str(runs["active"]), "--out", str(out2), "--no-render"]) == 0
+    md2 = (out2 / "report.md").read_text()
+    assert "Not applicable: this is a `biped_active` run" in md2
+    assert not (out2 / "fig12_energy_distance.png").exists() and (out2 / "fig6_angles.png").exists()
+
+
+def test_bad_databases_give_clear_errors(runs, tmp_path, capsys):
+    text = tmp_path / "notes.sqlite"
+    text.write_text("not a database at all\n" * 100)
+    old = tmp_path / "old.sqlite"
+    conn = sqlite3.connect(old)
+    conn.executescript(
+        "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT); INSERT INTO meta VALUES ('schema_version', '0');"
+    )
+    conn.commit()
+    conn.close()
+    foreign = tmp_path / "foreign.sqlite"
+    sqlite3.connect(foreign).executescript("CREATE TABLE t (x INTEGER); INSERT INTO t VALUES (1);")
+    cases = [(text, "not an SQLite database"), (old, "schema version 0"), (foreign, "not a ppdw results database"),
+             (tmp_path / "missing.sqlite", "does not exist")]  # fmt: skip
+    for db, message in cases:
+        capsys.readouterr()
+        assert report_cli.main(["--db", str(db), "--out", str(tmp_path / "r")]) == 2, db
+        assert message in capsys.readouterr().err, db
+    # --active-db must be an active-only run.
+    assert report_cli.main(["--db", str(runs["exp2"]), "--out", str(tmp_path / "r"), "--active-db", str(runs["exp2"]),
+                            "--no-render", "--no-robustness"]) == 2  # fmt: skip
+    assert "must be an active-only run" in capsys.readouterr().err

@@ -1,0 +1,97 @@
+"""Pure report pieces: Table 8 classification on hand-made thresholds, the paper's numbers, the DFT."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from ppdw_evolve.report_data import classify_compliance, energy_episode_kj, paper_types, table8_counts
+from ppdw_evolve.report_markdown import table, to_html
+from ppdw_evolve.report_sim import dominant_frequency_hz, spectrum
+from ppdw_sim.genome import Gene
+
+from ppdw_evolve import report_paper as paper
+
+
+@pytest.mark.parametrize(
+    ("ce", "cv", "expected"),
+    [
+        (0.01, 0.01, "free"),
+        (9.99, 9.99, "free"),
+        (5.0, 10.0, "fixed"),  # Cv >= 10 is fixed whatever Ce
+        (0.01, 1e4, "fixed"),
+        (10.0, 0.5, "suspension"),  # the gap the paper leaves at Ce = 10 goes to suspension
+        (10.01, 9.99, "suspension"),
+        (100.0, 0.0, "suspension"),  # Ce <= 100
+        (100.01, 0.0, "fixed"),  # Ce > 100
+        (50.0, 10.0, "fixed"),
+        (1e4, 1e-2, "fixed"),
+    ],
+)
+def test_table8_classification(ce, cv, expected):
+    assert classify_compliance(ce, cv) == expected
+
+
+def test_table8_boundaries_on_the_locus_grid():
+    """Loci 0.00 and 1/3 decode to Ce = 10 and 100 exactly-ish: the class edges of Table 8."""
+    gene = Gene("knee.elasticity", "log", 1e-2, 1e4)
+    assert gene.decode(0.0) == 10.0
+    assert classify_compliance(gene.decode(0.0), 1.0) == "suspension"
+    assert classify_compliance(gene.decode(-0.01), 1.0) == "free"
+    assert classify_compliance(gene.decode(0.33), 1.0) == "suspension"  # 10 ** 1.99 = 97.7
+    assert classify_compliance(gene.decode(0.34), 1.0) == "fixed"  # 10 ** 2.02 = 104.7
+    details = [{"class": classify_compliance(ce, cv)} for ce, cv in ((1, 1), (20, 1), (20, 20), (200, 1))]
+    assert table8_counts(details) == {"free": 1, "suspension": 1, "fixed": 2}
+
+
+def test_paper_values_are_consistent():
+    """Table 7's 14 compliant joints = 9 walkers x 4 sets - Table 6's actuated DOFs; Table 8 adds to 14."""
+    assert len(paper.TABLE6) == 9
+    actuated = sum(r[5] for r in paper.TABLE6)
+    compliant = sum(v for v in paper.TABLE7.values() if v is not None)
+    assert compliant == 9 * 4 - actuated == 14
+    assert sum(paper.TABLE8.values()) == compliant
+    effs = [r[4] for r in paper.TABLE6]
+    assert effs == sorted(effs)
+    assert sum(v["seeds"] for v in paper.TABLE10.values()) == 100
+    for t in ("hip", "ankle", "torso"):  # efficiency = energy / distance (to the paper's rounding)
+        v = paper.TABLE10[t]
+        assert v["energy_kj"] / v["distance_m"] == pytest.approx(v["efficiency_kj_per_m"], rel=0.06)
+    assert (paper.EXP2_SCALE.seeds, paper.EXP2_SCALE.generations, paper.EXP2_SCALE.population) == (
+        100,
+        100,
+        100,
+    )
+    assert (paper.EXP1_SCALE.seeds, paper.EXP1_SCALE.generations, paper.EXP1_SCALE.population) == (
+        30,
+        200,
+        200,
+    )
+
+
+def test_energy_and_types():
+    r = {"energy_paper_j": 3000.0, "sim_time_s": 6.0, "walking_cycle_s": 1.2}
+    assert energy_episode_kj(r) == pytest.approx(15.0)
+    assert energy_episode_kj({"energy_paper_j": None, "sim_time_s": 6.0, "walking_cycle_s": 1.0}) is None
+    assert paper_types(["torso", "upper_hip", "lower_hip", "knee"]) == ["torso", "hip", "knee"]
+    assert paper_types([]) == []
+
+
+def test_spectrum_of_a_sinusoid():
+    t = np.arange(0, 8.0, 0.01)
+    x = 0.3 * np.sin(2 * math.pi * 2.0 * t) + 0.1 * np.sin(2 * math.pi * 0.75 * t) + 5.0
+    f, a = spectrum(t, x)
+    assert a[np.argmin(abs(f - 2.0))] == pytest.approx(0.3, abs=1e-9)
+    assert a[np.argmin(abs(f - 0.75))] == pytest.approx(0.1, abs=1e-9)
+    assert a[0] == pytest.approx(0.0, abs=1e-9)  # mean removed
+    assert dominant_frequency_hz(t, x) == pytest.approx(2.0)
+    assert dominant_frequency_hz(t[:1], x[:1]) is None
+
+
+def test_markdown_and_html():
+    md = "# T\n\n" + table(["a", "b"], [[1, "x"]]) + "\n\n- item `code`\n\n![f](f.png)\n"
+    assert table(["a"], []).endswith("| (none) |")
+    html = to_html(md, "T")
+    assert "<h1>T</h1>" in html and "<td>1</td>" in html and "<th>a</th>" in html
+    assert '<img alt="f" src="f.png"' in html and "<code>code</code>" in html

@@ -1,0 +1,379 @@
+"""Episodes (paper sections 2.2 and 2.6): terminations, fitness, the energy formulas on a
+hand-computable walker, the compliant-joint torque law, and determinism within one process.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from ppdw_sim.body import JointSpec, LinkSpec, WalkerSpec
+from ppdw_sim.config import PhysicsConfig, config_from_dict, load_config
+from ppdw_sim.control import Compliance, Oscillator, compliant_motor_commands
+from ppdw_sim.episode import Episode
+from ppdw_sim.evaluate import evaluate_loci
+from ppdw_sim.families import decode
+from ppdw_sim.physics import World
+
+from ppdw_sim import genome as G
+
+pytestmark = pytest.mark.timeout(120)
+
+REPO = Path(__file__).resolve().parents[1]
+# Hand-picked genomes that walk forward for the whole episode (found by a random search).
+PPDW_BIPED_WALKER = [0.15, -0.7, 0.72, 0.34, 0.79, 0.6, 0.41, -0.54, 0.62, -0.9]  # 10 s, ~+1.03 m
+PPDW_QUAD_WALKER = [0.68, -0.48, -0.79, -0.41, -0.17, 0.63, -0.1, -0.82, -0.33, 0.2]  # 10 s, ~+0.22 m
+ACTIVE_GENOME = [
+    float(x)
+    for x in (
+        "0.7 0.28 0.02 -0.46 -0.39 -0.92 -0.85 -0.97 -0.65 0.63 0.3 0.83 0.01 0.21 0.95 0.46 0.27 "
+        "0.09 0.12 0.87 -0.45 0.63 0.34 -1.0 -0.21 0.72 0.11 -0.94 0.53 0.46 0.7 -0.65 -0.83 0.73 -0.96"
+    ).split()
+]  # biped_active, falls after ~6 s
+RESULT_KEYS = {
+    "fitness",
+    "distance_m",
+    "energy_paper_j",
+    "efficiency_paper_j_per_m",
+    "mechanical_energy_j",
+    "cost_of_transport",
+    "walking_cycle_s",
+    "angular_velocity_rad_s",
+    "actuated_joints",
+    "terminated",
+    "sim_time_s",
+}
+
+
+def cfg(name: str, **top):
+    d = load_config(REPO / "configs" / f"{name}.yaml").to_dict()
+    for key, value in top.items():
+        section, _, field = key.rpartition("__")
+        (d[section] if section else d)[field] = value
+    return config_from_dict(d)
+
+
+def named_loci(body, exact=None, suffix=None, default=0.0):
+    names = [g.name for g in G.gene_table(body)]
+    exact = dict(exact or {})
+    assert not set(exact) - set(names), sorted(set(exact) - set(names))
+    out = []
+    for name in names:
+        value = default
+        for suf, v in (suffix or {}).items():
+            if name.endswith("." + suf):
+                value = v
+        out.append(exact.get(name, value))
+    return out
+
+
+LIMP_BIPED = named_loci("biped", suffix={"actuated": -1.0, "elasticity": -1.0, "viscosity": -1.0})
+RIGID_PPDW = named_loci(
+    "ppdw_biped", exact={"hip.elasticity": 1.0, "hip.viscosity": 1.0, "torso.amplitude": -1.0}
+)
+
+
+# ---------------------------------------------------------------------------------------------
+# Terminations and fitness
+# ---------------------------------------------------------------------------------------------
+
+
+def test_fell_when_the_cog_drops_below_the_configured_ratio():
+    config = cfg("exp1_biped")
+    heights = []
+    r = Episode(decode("biped", LIMP_BIPED), config).run(
+        on_frame=lambda t, world, q, dq, tau: heights.append(float(world.com()[2]))
+    )
+    assert r.terminated == "fell"
+    assert r.fitness == -1.0
+    z0 = heights[0]
+    assert heights[-1] < 0.9 * z0, "terminated before the COG dropped below 90 %"
+    assert min(heights[:-1]) >= 0.9 * z0, "should have terminated earlier"
+    assert r.sim_time_s == pytest.approx((len(heights) - 1) * config.physics.timestep_s)
+    later = Episode(decode("biped", LIMP_BIPED), cfg("exp1_biped", termination__fall_height_ratio=0.5)).run()
+    assert later.terminated == "fell" and later.sim_time_s > r.sim_time_s
+
+
+@pytest.mark.parametrize("window", [1.0, 0.5])
+def test_stuck_when_no_foot_moves_within_a_window(window):
+    config = cfg("ppdw_biped", termination__stuck_window_s=window)
+    r = Episode(decode("ppdw_biped", RIGID_PPDW), config).run()
+    assert r.terminated == "stuck"
+    assert r.fitness == -1.0
+    n = r.sim_time_s / window
+    assert n == pytest.approx(round(n)) and round(n) >= 1, "stuck is checked at window ends"
+
+
+def _nan_after(monkeypatch, calls: int):
+    original = World.link_com_positions
+    count = {"n": 0}
+
+    def patched(self):
+        count["n"] += 1
+        out = original(self)
+        if count["n"] > calls:
+            out = out.copy()
+            out[0, 2] = float("nan")
+        return out
+
+    monkeypatch.setattr(World, "link_com_positions", patched)
+    return count
+
+
+def test_nan_state_mid_episode_is_unstable_not_an_exception(monkeypatch):
+    count = _nan_after(monkeypatch, 50)
+    r = evaluate_loci(cfg("ppdw_quadruped"), PPDW_QUAD_WALKER)
+    assert count["n"] > 50
+    assert r["terminated"] == "unstable"
+    assert r["fitness"] == -1.0
+    assert 0.0 < r["sim_time_s"] < 1.0
+    assert r["distance_m"] is None and r["mechanical_energy_j"] is None
+    json.dumps(r, allow_nan=False)  # JSON-safe
+    assert RESULT_KEYS <= set(r)
+
+
+def test_nan_joint_velocity_is_unstable(monkeypatch):
+    import pybullet as pb
+
+    original = pb.getJointStates
+    count = {"n": 0}
+
+    def patched(*args, **kwargs):
+        count["n"] += 1
+        states = original(*args, **kwargs)
+        if count["n"] > 100:
+            s = states[0]
+            states = [(s[0], float("inf"), s[2], s[3]), *states[1:]]
+        return states
+
+    monkeypatch.setattr(pb, "getJointStates", patched)
+    r = Episode(decode("ppdw_quadruped", PPDW_QUAD_WALKER), cfg("ppdw_quadruped")).run()
+    assert count["n"] > 100
+    assert r.terminated == "unstable" and r.fitness == -1.0
+    json.dumps(r.to_dict(), allow_nan=False)
+
+
+@pytest.mark.parametrize(
+    ("body", "config", "loci"),
+    [
+        ("ppdw_quadruped", "ppdw_quadruped", PPDW_QUAD_WALKER),
+        ("ppdw_biped", "ppdw_biped", PPDW_BIPED_WALKER),
+    ],
+)
+def test_fitness_is_forward_cog_distance_when_not_terminated(body, config, loci):
+    config = cfg(config)
+    coms = []
+    r = Episode(decode(body, loci), config).run(
+        on_frame=lambda t, world, q, dq, tau: coms.append(world.com()), frame_every=10
+    )
+    assert r.terminated is None
+    assert r.sim_time_s == config.duration_s
+    assert r.fitness == r.distance_m
+    assert r.distance_m > 0.05
+    assert r.distance_m == pytest.approx(float(coms[-1][0] - coms[0][0]), rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("loci", [LIMP_BIPED, RIGID_PPDW])
+def test_fitness_is_minus_one_on_termination(loci):
+    body = "biped" if len(loci) == G.genome_length("biped") else "ppdw_biped"
+    r = evaluate_loci(cfg("exp1_biped" if body == "biped" else "ppdw_biped"), loci)
+    assert r["terminated"] in ("fell", "stuck")
+    assert r["fitness"] == -1.0
+    assert r["distance_m"] != -1.0
+
+
+# ---------------------------------------------------------------------------------------------
+# Energy (section 2.6, equations 1-3) on a hand-computable walker
+# ---------------------------------------------------------------------------------------------
+
+
+def _spinner(amplitude: float, cycle: float) -> tuple[WalkerSpec, JointSpec]:
+    """A 1000 kg box and a 1 kg, 0.4 m bar on a vertical-axis oscillator joint (no gravity load)."""
+    base = LinkSpec("base", "box", (1.0, 1.0, 0.2), 1000.0, (0.0, 0.0, 0.11))
+    arm = LinkSpec("arm", "box", (0.4, 0.05, 0.05), 1.0, (0.7, 0.0, 0.11))
+    joint = JointSpec(
+        "yaw", "base", "arm", (0.5, 0.0, 0.11), (0.0, 0.0, 1.0), "torso", Oscillator(amplitude, cycle, 0.0)
+    )
+    return WalkerSpec("spinner", (base, arm), (joint,), ("arm",)), joint
+
+
+def _zero_g(duration: float):
+    return config_from_dict(
+        {"name": "spinner", "body": "biped", "duration_s": duration, "physics": {"gravity_m_s2": 0.0}}
+    )
+
+
+AMP, CYCLE = 0.5, 1.0
+OMEGA = 2 * math.pi / CYCLE
+
+
+@pytest.fixture(scope="module")
+def spinner_runs():
+    spec, joint = _spinner(AMP, CYCLE)
+    inertia = spec.effective_inertia(joint)
+    frames = []
+    long = Episode(spec, _zero_g(12 * CYCLE)).run(
+        on_frame=lambda t, w, q, dq, tau: frames.append((t, q[0], dq[0], tau[0]))
+    )
+    short = Episode(spec, _zero_g(4 * CYCLE)).run()
+    return spec, inertia, long, short, np.array(frames)
+
+
+def test_oscillator_torque_is_effective_inertia_times_angular_acceleration(spinner_runs):
+    _spec, inertia, _long, _short, f = spinner_runs
+    # the reduced inertia of the bar about its joint (the 1000 kg box barely moves): m (L^2/12 + (L/2)^2)
+    assert inertia == pytest.approx(1.0 * (0.4**2 + 0.05**2) / 12 + 0.2**2, rel=1e-3)
+    t, q, dq, tau = f.T
+    assert np.abs(q - AMP * np.sin(OMEGA * t)).max() < 2 * AMP * OMEGA * 0.01  # tracks within ~1 step
+    acc = np.diff(dq) / 0.01
+    moving = np.abs(acc) > 0.2 * AMP * OMEGA**2
+    assert np.median(tau[1:][moving] / (inertia * acc[moving])) == pytest.approx(1.0, abs=0.02)
+
+
+def test_mechanical_energy_matches_the_analytic_integral(spinner_runs):
+    """integral |tau dtheta| with theta = A sin(w t), tau = I theta'' is 2 I A^2 w^2 per cycle.
+
+    Steady state (12-cycle minus 4-cycle episode, which cancels the spin-up): the discrete-time
+    angle loop deviates from the continuous sinusoid by O((w dt)^2) = 0.4 % at w dt = 0.063; we allow
+    2 %. Whole episode: the joint starts at rest while the command starts at velocity A w, so the
+    spin-up adds about one cycle's worth (the measured ~2 I A^2 w^2); we allow 0 .. 1.5 cycles.
+    """
+    _spec, inertia, long, short, _f = spinner_runs
+    per_cycle = 2 * inertia * AMP**2 * OMEGA**2
+    assert long.terminated is None and short.terminated is None
+    steady = (long.mechanical_energy_j - short.mechanical_energy_j) / 8
+    assert steady == pytest.approx(per_cycle, rel=0.02)
+    assert 12 * per_cycle <= long.mechanical_energy_j <= 13.5 * per_cycle
+    # Table 6's angular velocity: the mean |dtheta/dt| of a sinusoid is 2 A w / pi.
+    assert long.angular_velocity_rad_s == pytest.approx(2 * AMP * OMEGA / math.pi, rel=0.03)
+    assert long.walking_cycle_s == CYCLE
+    assert long.actuated_joints == ["yaw"]
+
+
+def test_paper_energy_is_equation_2_as_documented(spinner_runs):
+    _spec, _inertia, long, short, _f = spinner_runs
+    for r in (long, short):
+        n_cycles = r.sim_time_s / CYCLE
+        assert r.energy_paper_j == pytest.approx(
+            2 * math.pi * r.mechanical_energy_j / n_cycles * CYCLE, rel=1e-12
+        )
+
+
+@pytest.mark.parametrize(
+    ("body", "config", "loci"),
+    [
+        ("ppdw_quadruped", "ppdw_quadruped", PPDW_QUAD_WALKER),
+        ("ppdw_biped", "ppdw_biped", PPDW_BIPED_WALKER),
+    ],
+)
+def test_efficiency_and_cost_of_transport_formulas(body, config, loci):
+    config = cfg(config)
+    spec = decode(body, loci)
+    r = Episode(spec, config).run()
+    assert r.terminated is None and r.distance_m > 0
+    cycle = spec.gait.cycle_s
+    assert r.walking_cycle_s == cycle == pytest.approx(spec.parameters["cycle"])
+    n = r.sim_time_s / cycle
+    mech = r.mechanical_energy_j
+    assert mech > 0
+    assert r.energy_paper_j == pytest.approx(2 * math.pi * mech / n * cycle, rel=1e-12)  # equation 2
+    assert r.efficiency_paper_j_per_m == pytest.approx(
+        r.energy_paper_j / (r.distance_m / n), rel=1e-12
+    )  # eq. 3
+    assert r.cost_of_transport == pytest.approx(mech / (20.0 * 9.8 * r.distance_m), rel=1e-12)
+    assert r.actuated_joints == ["torso"]
+
+
+def test_ratios_are_null_without_forward_distance_or_oscillators():
+    r = evaluate_loci(cfg("exp1_biped"), LIMP_BIPED)  # no oscillators at all
+    assert r["mechanical_energy_j"] == 0.0
+    assert (
+        r["energy_paper_j"] is None and r["walking_cycle_s"] is None and r["angular_velocity_rad_s"] is None
+    )
+    assert r["actuated_joints"] == []
+    r = evaluate_loci(cfg("ppdw_biped"), RIGID_PPDW)
+    if r["distance_m"] <= 0:
+        assert r["efficiency_paper_j_per_m"] is None and r["cost_of_transport"] is None
+
+
+# ---------------------------------------------------------------------------------------------
+# The compliant-joint torque law
+# ---------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("k", "c"), [(1e-2, 1e-2), (10.0, 10.0), (1e4, 1e-2), (1e-2, 1e4), (1e4, 1e4)])
+@pytest.mark.parametrize(("q", "dq"), [(0.3, -2.0), (-1.2, 0.7), (0.0, 5.0), (0.2, 0.0), (0.5, -0.001)])
+def test_compliance_motor_command_is_the_spring_damper_force_with_a_no_overshoot_target(k, c, q, dq):
+    comp, dt = Compliance(k, c), 0.01
+    force = -k * q - c * dq
+    assert comp.force_nm(q, dq) == pytest.approx(force, rel=1e-15)
+    target, limit = comp.motor_command(q, dq, dt)
+    assert limit == pytest.approx(abs(force), rel=1e-15)
+    if force * dq < 0:  # the force brakes the motion: it may stop the joint, not reverse it
+        assert target == 0.0
+    else:  # the force drives the joint home: it may reach angle 0 within the step, not pass it
+        assert target == pytest.approx(-q / dt, rel=1e-15)
+
+
+def test_vectorized_motor_commands_equal_the_per_joint_law():
+    joints = [Compliance(1e4, 1e-2), Compliance(3.0, 40.0), Compliance(0.01, 0.01)]
+    q, dq = np.array([0.2, -0.4, 0.0]), np.array([1.0, 0.5, -3.0])
+    targets, limits = compliant_motor_commands(joints, q, dq, 0.01)
+    for i, j in enumerate(joints):
+        assert (targets[i], limits[i]) == pytest.approx(j.motor_command(q[i], dq[i], 0.01), rel=1e-15)
+
+
+def _motor_step(q: float, dq: float, target: float, limit: float, inertia: float, h: float, load: float = 0.0):
+    """What a torque-limited velocity motor does in one step (the constraint solver's job)."""
+    needed = inertia * (target - dq) / h - load
+    tau = max(-limit, min(limit, needed))
+    dq = dq + h * (tau + load) / inertia
+    return q + h * dq, dq
+
+
+@pytest.mark.parametrize(("k", "c"), [(1e4, 1e-2), (1e-2, 1e4), (1e4, 1e4), (50.0, 0.5)])
+def test_motor_spring_damper_is_stable_at_the_extremes(k, c):
+    """One joint of inertia 1e-3 kg m^2 stepped at dt = 0.01 s: the energy never exceeds the start."""
+    comp, inertia, h = Compliance(k, c), 1e-3, 0.01
+    q, dq = 0.5, 0.0
+    start = 0.5 * k * q * q
+    for _ in range(1000):
+        q, dq = _motor_step(q, dq, *comp.motor_command(q, dq, h), inertia, h)
+        assert 0.5 * k * q * q + 0.5 * inertia * dq * dq <= start * (1 + 1e-9)
+    assert math.isfinite(q) and abs(q) <= 0.5
+
+
+@pytest.mark.parametrize("k", [10.0, 100.0])
+def test_motor_spring_holds_a_static_load_at_load_over_k(k):
+    comp, inertia, h, load = Compliance(k, 1.0), 0.01, 0.01, 2.0
+    q, dq = 0.0, 0.0
+    for _ in range(3000):
+        q, dq = _motor_step(q, dq, *comp.motor_command(q, dq, h), inertia, h, load=load)
+    assert q == pytest.approx(load / k, rel=0.05)
+
+
+# ---------------------------------------------------------------------------------------------
+# Determinism within a process
+# ---------------------------------------------------------------------------------------------
+
+
+@pytest.mark.timeout(60)
+def test_same_result_in_any_order_of_evaluation():
+    a = (cfg("ppdw_quadruped"), PPDW_QUAD_WALKER)
+    b = (cfg("exp1b_active_only"), ACTIVE_GENOME)
+    ra1, rb1 = evaluate_loci(*a), evaluate_loci(*b)
+    rb2, ra2 = evaluate_loci(*b), evaluate_loci(*a)
+    assert ra1 == ra2 and rb1 == rb2
+    assert ra1["sim_time_s"] == 10.0 and rb1["sim_time_s"] > 2.0  # long enough to diverge if not
+    # another pybullet client alive in the same process changes nothing
+    other = World(decode("biped", LIMP_BIPED), PhysicsConfig())
+    try:
+        for _ in range(10):
+            other.step()
+        assert evaluate_loci(*a) == ra1
+    finally:
+        other.close()
+    assert json.loads(json.dumps(ra1)) == ra1
