@@ -74,7 +74,9 @@ def main() -> None:
     t_bare = sum(bare(g) for g in genomes)
     t_ours = sum(ours(g) for g in genomes)
     print(f"bare loop     : {steps * N_GENOMES / t_bare:9.0f} steps/s")
-    print(f"episode loop  : {steps * N_GENOMES / t_ours:9.0f} steps/s  ratio to bare {t_bare / t_ours:.2f}x (target >= 0.8x)")
+    print(
+        f"episode loop  : {steps * N_GENOMES / t_ours:9.0f} steps/s  ratio to bare {t_bare / t_ours:.2f}x (target >= 0.8x)"
+    )
     t = time.perf_counter()
     for g in genomes:
         full_episode(g)

@@ -41,7 +41,9 @@ def content(db: Path) -> dict:
 
 def sim_processes() -> list[int]:
     """PIDs of installed sim executables started by evolve nodes of this test session."""
-    out = subprocess.run(["pgrep", "-f", "lib/ppdw_sim/sim .*__ns:=/ppdw_eval_"], capture_output=True, text=True)
+    out = subprocess.run(
+        ["pgrep", "-f", "lib/ppdw_sim/sim .*__ns:=/ppdw_eval_"], capture_output=True, text=True
+    )
     pids = [int(p) for p in out.stdout.split()]
     mine = []
     for pid in pids:

@@ -244,14 +244,20 @@ def test_compliant_joint_holds_a_static_load_at_m_g_l_over_k(k, c):
         }
     )
     samples: list[tuple[float, float]] = []
-    r = Episode(spec, cfg).run(on_frame=lambda t, w, q, dq, tau: samples.append((t, float(q[0]))), frame_every=1)
+    r = Episode(spec, cfg).run(
+        on_frame=lambda t, w, q, dq, tau: samples.append((t, float(q[0]))), frame_every=1
+    )
     assert r.terminated is None and samples[-1][0] == pytest.approx(3.0)
     expected = 1.0 * cfg.physics.gravity_m_s2 * 0.2 / k
     mean = float(np.mean([abs(q) for t, q in samples if t >= 2.0]))
     if k <= 100.0:
-        assert mean == pytest.approx(expected, rel=0.15), f"k={k} c={c}: mean deflection {mean:.3g}, spring {expected:.3g}"
+        assert mean == pytest.approx(expected, rel=0.15), (
+            f"k={k} c={c}: mean deflection {mean:.3g}, spring {expected:.3g}"
+        )
     else:
-        assert mean <= 15 * expected, f"k={k} c={c}: mean deflection {mean:.3g} rad sags far beyond {expected:.3g}"
+        assert mean <= 15 * expected, (
+            f"k={k} c={c}: mean deflection {mean:.3g} rad sags far beyond {expected:.3g}"
+        )
 
 
 def test_compliant_joint_torque_is_reported_as_effort():

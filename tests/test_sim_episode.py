@@ -326,7 +326,9 @@ def test_vectorized_motor_commands_equal_the_per_joint_law():
         assert (targets[i], limits[i]) == pytest.approx(j.motor_command(q[i], dq[i], 0.01), rel=1e-15)
 
 
-def _motor_step(q: float, dq: float, target: float, limit: float, inertia: float, h: float, load: float = 0.0):
+def _motor_step(
+    q: float, dq: float, target: float, limit: float, inertia: float, h: float, load: float = 0.0
+):
     """What a torque-limited velocity motor does in one step (the constraint solver's job)."""
     needed = inertia * (target - dq) / h - load
     tau = max(-limit, min(limit, needed))

@@ -13,7 +13,6 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-
 from ppdw_sim.config import ConfigError, ExperimentConfig, load_config
 
 from .evaluators import EvaluationError, Evaluator
@@ -111,13 +110,17 @@ class EvolveJob:
 
             if self.node is None:
                 raise JobError("the ros backend needs a ROS node")
-            return RosEvaluator(self.node, str(self._config_file()), s.workers, s.episode_timeout_s, s.discover_s)
+            return RosEvaluator(
+                self.node, str(self._config_file()), s.workers, s.episode_timeout_s, s.discover_s
+            )
         from .evaluators import DaskEvaluator, LocalEvaluator
 
         if s.backend == "local":
             return LocalEvaluator(self.config, workers=s.workers)
         if s.backend == "dask":
-            return DaskEvaluator(self.config, workers=s.workers, scheduler_address=s.scheduler_address or None)
+            return DaskEvaluator(
+                self.config, workers=s.workers, scheduler_address=s.scheduler_address or None
+            )
         raise JobError(f"unknown backend {s.backend!r}")
 
     def _progress(self, info) -> None:

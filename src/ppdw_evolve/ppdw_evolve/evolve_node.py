@@ -46,7 +46,9 @@ class EvolveNode(Node):
         self.declare_parameter("population", 0, d(description="0 = config"))
         self.declare_parameter("duration_s", 0.0, d(description="episode length; 0 = config"))
         self.declare_parameter("episode_timeout_s", 120.0, d(description="re-queue a genome after this"))
-        self.declare_parameter("discover_s", 2.0, d(description="how long to look for sim nodes in the graph"))
+        self.declare_parameter(
+            "discover_s", 2.0, d(description="how long to look for sim nodes in the graph")
+        )
         self.declare_parameter("export_dir", "", d(description="best genomes; default results/<name>_best"))
         self.declare_parameter("record", False, d(description="record an MCAP log of the run"))
         self.declare_parameter("record_dir", "logs", d(description="where MCAP logs go"))
@@ -72,7 +74,17 @@ class EvolveNode(Node):
 
     def publish_progress(self, info, line: str) -> None:
         """One DiagnosticStatus per generation."""
-        keys = ("seed", "generation", "generations", "best", "mean", "worst", "best_so_far", "evals_per_s", "eta_s")
+        keys = (
+            "seed",
+            "generation",
+            "generations",
+            "best",
+            "mean",
+            "worst",
+            "best_so_far",
+            "evals_per_s",
+            "eta_s",
+        )
         msg = DiagnosticStatus(level=DiagnosticStatus.OK, name=f"seed {info.seed}", message=line)
         msg.hardware_id = "ppdw_evolve"
         msg.values = [KeyValue(key=k, value=str(getattr(info, k))) for k in keys]
@@ -82,7 +94,9 @@ class EvolveNode(Node):
         """The best genome so far."""
         label = f"seed={seed} generation={generation} fitness={fitness!r}"
         dim = MultiArrayDimension(label=label, size=len(loci), stride=len(loci))
-        self.best_pub.publish(Float64MultiArray(layout=MultiArrayLayout(dim=[dim]), data=[float(x) for x in loci]))
+        self.best_pub.publish(
+            Float64MultiArray(layout=MultiArrayLayout(dim=[dim]), data=[float(x) for x in loci])
+        )
 
 
 def validate_parameter(name: str, value) -> str | None:
@@ -98,11 +112,15 @@ def validate_parameter(name: str, value) -> str | None:
         return f"{name} must be >= 0, got {value}"
     if name == "population" and value == 1:
         return "population must be >= 2"
-    if name in ("duration_s", "episode_timeout_s", "discover_s") and (not isinstance(value, (int, float)) or value < 0):
+    if name in ("duration_s", "episode_timeout_s", "discover_s") and (
+        not isinstance(value, (int, float)) or value < 0
+    ):
         return f"{name} must be a number >= 0, got {value!r}"
     if name == "episode_timeout_s" and value == 0:
         return "episode_timeout_s must be > 0"
-    if name in ("config", "db", "scheduler_address", "export_dir", "record_dir") and not isinstance(value, str):
+    if name in ("config", "db", "scheduler_address", "export_dir", "record_dir") and not isinstance(
+        value, str
+    ):
         return f"{name} must be a string"
     if name in ("resume", "record") and not isinstance(value, bool):
         return f"{name} must be true or false"
@@ -129,7 +147,9 @@ def main(args: list[str] | None = None) -> None:
         node.get_logger().error(str(exc))
         status = 2
     except (KeyboardInterrupt, ExternalShutdownException):
-        node.get_logger().warning("interrupted: the last committed generation is kept; resume with resume:=true")
+        node.get_logger().warning(
+            "interrupted: the last committed generation is kept; resume with resume:=true"
+        )
         status = 130
     except Exception as exc:  # report, clean up, exit non-zero: never a bare traceback
         node.get_logger().error(f"evolve failed: {exc!r}")
@@ -147,4 +167,3 @@ def main(args: list[str] | None = None) -> None:
 
 if __name__ == "__main__":
     main()
-

@@ -154,7 +154,9 @@ class RosEvaluator(Evaluator):
         for w in self._sims.values():
             self._set(w, [Parameter("config", Parameter.Type.STRING, self.config_path)], self._on_config)
         with self._cv:
-            if not self._cv.wait_for(lambda: all(w.ready for w in self._sims.values()) or self._error, timeout_s):
+            if not self._cv.wait_for(
+                lambda: all(w.ready for w in self._sims.values()) or self._error, timeout_s
+            ):
                 raise EvaluationError("sim nodes did not accept the config in time")
             if self._error:
                 raise EvaluationError(self._error)
@@ -208,7 +210,9 @@ class RosEvaluator(Evaluator):
             else:  # a late answer to a genome already re-queued elsewhere
                 match = [i for i, loci in enumerate(self._loci) if loci == record.get("loci")]
                 for i in match:
-                    self._results.setdefault(i, {k: v for k, v in record.items() if k not in RECORD_ONLY_KEYS})
+                    self._results.setdefault(
+                        i, {k: v for k, v in record.items() if k not in RECORD_ONLY_KEYS}
+                    )
                 w.busy_with = None if w.busy_with is None or w.busy_with in self._results else w.busy_with
             self._cv.notify_all()
 

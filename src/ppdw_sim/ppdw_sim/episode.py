@@ -125,7 +125,12 @@ class Episode:
             if comp_idx:
                 targets, limits = compliant_motor_commands(compliances, q[comp_pos], dq[comp_pos], dt)
                 set_motors(
-                    body, comp_idx, pb.VELOCITY_CONTROL, targetVelocities=targets, forces=limits, physicsClientId=c
+                    body,
+                    comp_idx,
+                    pb.VELOCITY_CONTROL,
+                    targetVelocities=targets,
+                    forces=limits,
+                    physicsClientId=c,
                 )
             if osc_idx:
                 set_motors(
