@@ -162,4 +162,8 @@ def test_bad_walk_input_is_rejected(tmp_path: Path) -> None:
             write_walk_replay(rec, '<robot name="x"><link name="a"/><link name="b"/></robot>', [], START_NS)
         with pytest.raises(ValueError, match="XML"):
             write_walk_replay(rec, "<robot", [], START_NS)
+        rootless = walk_frames(3)
+        del rootless[2].link_poses["body"]
+        with pytest.raises(ValueError, match="root link"):
+            write_walk_replay(rec, walker_urdf(), rootless, START_NS)
         assert rec.message_count == 0

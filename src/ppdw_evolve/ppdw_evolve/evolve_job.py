@@ -48,6 +48,7 @@ class JobSettings:
     export_dir: str = ""
     record: bool = False
     record_dir: str = "logs"
+    record_all_episodes: bool = False
 
 
 def effective_config(s: JobSettings) -> ExperimentConfig:
@@ -147,7 +148,9 @@ class EvolveJob:
             if self.s.record:
                 from .run_recorder import RunRecorder
 
-                self.recorder = RunRecorder(Path(self.s.record_dir), self.config.name)
+                self.recorder = RunRecorder(
+                    Path(self.s.record_dir), self.config.name, all_episodes=self.s.record_all_episodes
+                )
             stop = (lambda: not self.node.context.ok()) if self.node is not None else None
             outcome = run_evolution(
                 self.config, self.evaluator, self.store, self.seeds,
@@ -170,7 +173,9 @@ class EvolveJob:
             "wall_time_s": round(time.perf_counter() - started, 1),
         }
         if self.recorder is not None:
+            self.recorder.close()
             summary["log"] = [str(p) for p in self.recorder.paths()]
+            self.recorder = None
         return summary
 
     def close(self) -> None:

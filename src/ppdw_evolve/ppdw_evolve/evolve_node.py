@@ -52,6 +52,9 @@ class EvolveNode(Node):
         self.declare_parameter("export_dir", "", d(description="best genomes; default results/<name>_best"))
         self.declare_parameter("record", False, d(description="record an MCAP log of the run"))
         self.declare_parameter("record_dir", "logs", d(description="where MCAP logs go"))
+        self.declare_parameter(
+            "record_all_episodes", False, d(description="replay every genome, not only the best")
+        )
         self.add_on_set_parameters_callback(self._on_set)
         self.progress_pub = self.create_publisher(DiagnosticStatus, "~/progress", 10)
         self.best_pub = self.create_publisher(Float64MultiArray, "~/best", 10)
@@ -122,7 +125,7 @@ def validate_parameter(name: str, value) -> str | None:
         value, str
     ):
         return f"{name} must be a string"
-    if name in ("resume", "record") and not isinstance(value, bool):
+    if name in ("resume", "record", "record_all_episodes") and not isinstance(value, bool):
         return f"{name} must be true or false"
     return None
 

@@ -168,7 +168,7 @@ class PlayNode(Node):
                 count += self._play_once()
                 if not self.get_parameter("loop").value or count == 0:
                     break
-            self.get_logger().info(f"played {count} messages")
+            _LOG.info("played %d messages", count)  # Python logging: /rosout may be gone after Ctrl-C
         except Exception as exc:  # noqa: BLE001 - report, then end the node cleanly
             self.get_logger().error(f"playback failed: {exc}")
         finally:

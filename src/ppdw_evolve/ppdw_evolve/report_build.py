@@ -52,7 +52,7 @@ def _status(run: data.RunData) -> str:
 def _header(run: data.RunData) -> list[str]:
     i = run.info
     lines = [f"# Report: {i['config_name']}", "",
-             f"- database: `{run.path}`", f"- body: `{run.body}`; {run.config.description}",
+             f"- database: `{run.path}`", f"- body: `{run.body}`; config description: \"{run.config.description}\"",
              f"- code version: `{i['code_version']}`; started {i['started_at']}", f"- status: {_status(run)}",
              "", "## Scale (ours vs the paper's)", "",
              md.table(["", "ours", "paper"], data.scale_rows(run)), ""]  # fmt: skip

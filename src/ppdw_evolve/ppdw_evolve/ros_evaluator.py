@@ -152,7 +152,7 @@ class RosEvaluator(Evaluator):
                 if time.monotonic() > deadline:
                     raise EvaluationError(f"sim {w.fqn}: no parameter service after {timeout_s:.0f} s")
         for w in self._sims.values():
-            self._set(w, [Parameter("config", Parameter.Type.STRING, self.config_path)], self._on_config)
+            self._send_config(w)
         with self._cv:
             if not self._cv.wait_for(
                 lambda: all(w.ready for w in self._sims.values()) or self._error, timeout_s
@@ -160,6 +160,9 @@ class RosEvaluator(Evaluator):
                 raise EvaluationError("sim nodes did not accept the config in time")
             if self._error:
                 raise EvaluationError(self._error)
+
+    def _send_config(self, w: SimWorker) -> None:
+        self._set(w, [Parameter("config", Parameter.Type.STRING, self.config_path)], self._on_config)
 
     def _set(self, w: SimWorker, params: list[Parameter], done) -> None:
         req = SetParameters.Request(parameters=[p.to_parameter_msg() for p in params])
@@ -171,6 +174,9 @@ class RosEvaluator(Evaluator):
             res = future.result()
             if res is None or not res.results[0].successful:
                 reason = res.results[0].reason if res else "no answer"
+                if "busy" in reason:  # a node that joined mid-episode: try again shortly
+                    threading.Timer(0.2, self._send_config, args=(w,)).start()
+                    return
                 self._error = f"sim {w.fqn} refused config {self.config_path}: {reason}"
             else:
                 w.ready = True
@@ -217,7 +223,13 @@ class RosEvaluator(Evaluator):
             self._cv.notify_all()
 
     def _check_health(self) -> None:
-        live = {ns.rstrip("/") + "/" + n for n, ns in self.node.get_node_names_and_namespaces()}
+        graph = self.node.get_node_names_and_namespaces()
+        live = {ns.rstrip("/") + "/" + n for n, ns in graph}
+        if not self._procs:  # using the graph's sim nodes: take on ones that appear later too
+            for fqn in sorted(f for f in live if f.endswith("/sim") and f not in self._sims):
+                log.info("sim node %s joined", fqn)
+                self._attach(fqn, None)
+                self._send_config(self._sims[fqn])
         now = time.monotonic()
         for w in self._sims.values():
             dead = (w.process is not None and w.process.poll() is not None) or (
@@ -252,7 +264,13 @@ class RosEvaluator(Evaluator):
                 if not any(w.alive for w in self._sims.values()):
                     raise EvaluationError("every sim node is gone")
                 for w in self._sims.values():
-                    if w.alive and w.busy_with is None and self._queue and time.monotonic() >= w.retry_at:
+                    if (
+                        w.alive
+                        and w.ready
+                        and w.busy_with is None
+                        and self._queue
+                        and time.monotonic() >= w.retry_at
+                    ):
                         index = self._queue.pop(0)
                         if index in self._results:
                             continue

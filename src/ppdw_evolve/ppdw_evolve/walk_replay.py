@@ -155,7 +155,12 @@ def write_walk_replay(
     recorder: Recorder, urdf_xml: str, frames: list[WalkFrame], start_ns: int, prefix: str = ""
 ) -> None:
     """Write one walk: topics ``{prefix}/robot_description``, ``{prefix}/joint_states``,
-    ``{prefix}/tf``; message times ``start_ns + t_s`` (ns since the epoch). ValueError on bad input."""
+    ``{prefix}/tf``; message times ``start_ns + t_s`` (ns since the epoch).
+
+    ValueError on bad input, before anything is written. Size: ~460 B per frame (zstd, 8 joints,
+    9 links); pass every 3rd or 4th frame of a 100 Hz episode for a smaller log. Give successive
+    replays non-overlapping ``start_ns`` (e.g. after the previous replay's end) so players and
+    Foxglove show them one after the other."""
     from rclpy.serialization import serialize_message
     from sensor_msgs.msg import JointState
     from std_msgs.msg import String
@@ -163,15 +168,16 @@ def write_walk_replay(
     root, parents = urdf_link_parents(urdf_xml)
     for frame in frames:
         _check(frame)
+    transforms = [frame_transforms(frame, parents) for frame in frames]  # all checked before writing
     if frames and frames[0].root_link != root:
         _LOG.warning("frames use root link %r, the URDF's root is %r", frames[0].root_link, root)
-    base = prefix.rstrip("/")
+    base = ("/" + prefix.strip("/")) if prefix.strip("/") else ""
     desc_topic, js_topic, tf_topic = f"{base}/robot_description", f"{base}/joint_states", f"{base}/tf"
     recorder.add_topic(desc_topic, STRING_TYPE, [TRANSIENT_LOCAL_OFFER])
     recorder.add_topic(js_topic, JOINT_STATE_TYPE, [QosOffer()])
     recorder.add_topic(tf_topic, TF_TYPE, [TF_OFFER])
     recorder.write(desc_topic, STRING_TYPE, serialize_message(String(data=urdf_xml)), start_ns)
-    for frame in frames:
+    for frame, frame_tf in zip(frames, transforms, strict=True):
         stamp_ns = int(start_ns + round(frame.t_s * 1e9))
         js = JointState()
         js.header.stamp.sec, js.header.stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
@@ -180,6 +186,4 @@ def write_walk_replay(
         js.velocity = [float(v) for v in frame.velocities]
         js.effort = [float(v) for v in frame.efforts]
         recorder.write(js_topic, JOINT_STATE_TYPE, serialize_message(js), stamp_ns)
-        recorder.write(
-            tf_topic, TF_TYPE, tf_message_cdr(frame_transforms(frame, parents), stamp_ns), stamp_ns
-        )
+        recorder.write(tf_topic, TF_TYPE, tf_message_cdr(frame_tf, stamp_ns), stamp_ns)

@@ -162,7 +162,7 @@ class BridgeCore:
         if self.transport.maintain():
             self._on_connect()
         if self.mode is Mode.STREAMING and now - self._last_command_s > self.timeout_s:
-            self._warn.warning("watchdog", f"no command for {self.timeout_s:.2f} s: sending the safe pose")
+            _LOG.warning("no command for %.2f s: sending the safe pose", self.timeout_s)  # once per episode
             self._go_safe()
             self.mode = Mode.WATCHDOG
         elif self._pending_us and now - self._last_send_s >= self.min_send_interval_s:

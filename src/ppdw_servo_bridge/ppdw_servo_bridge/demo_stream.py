@@ -95,6 +95,11 @@ class StreamResult:
                 f"{min(stream):.2f}..{max(stream):.2f} us = {j.angle_rad(min(stream)):+.3f}..{j.angle_rad(max(stream)):+.3f}"
                 f" rad; {ok}/{len(stream)} equal Gait.targets_rad through the calibration, in order"
             )
+            at_limits = sum(v in (j.min_us, j.max_us) for v in stream)
+            if at_limits:
+                lines.append(
+                    f"  {at_limits} of them at the [{j.min_us:.0f}, {j.max_us:.0f}] us limits (the bridge's clamp)"
+                )
             lines.append(
                 f"  then {tail} safe-pose target(s) (watchdog, shutdown): {'off' if safe == 0 else f'{safe:.2f} us'}"
             )
