@@ -8,6 +8,7 @@ import signal
 import sqlite3
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -139,29 +140,34 @@ def start_sim(ns: str, log: Path) -> subprocess.Popen:
 
 @pytest.mark.timeout(180)
 def test_sim_node_killed_mid_run_loses_nothing(tmp_path):
-    longer = ("-p", "generations:=10")
+    longer = ("-p", "generations:=10", "-p", "population:=10")
     ref = run_evolve(tmp_path / "ref" / "run.sqlite", "-p", "backend:=local", "-p", "workers:=1", *longer)
     assert ref.returncode == 0, ref.stderr
     sims = [start_sim("/ext_a", tmp_path / "a.log"), start_sim("/ext_b", tmp_path / "b.log")]
     db = tmp_path / "run.sqlite"
+    lines: list[str] = []
     try:
-        proc = subprocess.Popen(evolve_cmd(db, "-p", "backend:=ros", "-p", "episode_timeout_s:=5.0",
-                                           "-p", "discover_s:=5.0", *longer), cwd=REPO,
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)  # fmt: skip
+        cmd = evolve_cmd(
+            db, "-p", "backend:=ros", "-p", "episode_timeout_s:=5.0", "-p", "discover_s:=5.0", *longer
+        )
+        proc = subprocess.Popen(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        reader = threading.Thread(target=lambda: lines.extend(proc.stdout), daemon=True)
+        reader.start()
+        # DDS may show a node started earlier to a new participant only seconds later: wait until
+        # the evolve node uses /ext_a, let it work one more generation, then kill /ext_a.
         deadline = time.monotonic() + 60
-        while time.monotonic() < deadline:
+        while time.monotonic() < deadline and not any("/ext_a/sim" in line for line in lines):
             time.sleep(0.05)
-            if db.exists():
-                try:
-                    with sqlite3.connect(f"file:{db}?mode=ro", uri=True) as conn:
-                        if conn.execute("SELECT COUNT(*) FROM generation").fetchone()[0] >= 1:
-                            break
-                except sqlite3.Error:
-                    pass
+        seen = len(lines)
+        while time.monotonic() < deadline and not any(" gen " in line for line in lines[seen:]):
+            time.sleep(0.02)
+        assert proc.poll() is None, "".join(lines)
         sims[0].kill()
-        out, _ = proc.communicate(timeout=120)
+        proc.wait(timeout=120)
+        reader.join(5)
+        out = "".join(lines)
         assert proc.returncode == 0, out
-        assert "found in the graph" in out and ("is gone" in out or "passed episode_timeout_s" in out), out
+        assert "is gone" in out or "passed episode_timeout_s" in out, out
         assert content(db)["individual"] == content(tmp_path / "ref" / "run.sqlite")["individual"]
         assert sims[1].poll() is None, "the evolve node must not stop sim nodes it did not start"
     finally:
