@@ -9,6 +9,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pybullet as pb
 import pytest
 from ppdw_sim.body import JointSpec, LinkSpec, WalkerSpec
 from ppdw_sim.config import PhysicsConfig, config_from_dict, load_config
@@ -108,18 +109,19 @@ def test_stuck_when_no_foot_moves_within_a_window(window):
 
 
 def _nan_after(monkeypatch, calls: int):
-    original = World.link_com_positions
+    """Make pybullet report a NaN link position after `calls` link-state reads."""
+    original = pb.getLinkStates
     count = {"n": 0}
 
-    def patched(self):
+    def patched(*args, **kwargs):
         count["n"] += 1
-        out = original(self)
+        out = original(*args, **kwargs)
         if count["n"] > calls:
-            out = out.copy()
-            out[0, 2] = float("nan")
+            first = out[0]
+            out = (((float("nan"), *first[0][1:]), *first[1:]), *out[1:])
         return out
 
-    monkeypatch.setattr(World, "link_com_positions", patched)
+    monkeypatch.setattr(pb, "getLinkStates", patched)
     return count
 
 

@@ -16,8 +16,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 
 @dataclass(frozen=True)
 class Oscillator:
@@ -67,15 +65,16 @@ JointController = Oscillator | Compliance
 
 
 def compliant_motor_commands(
-    joints: list[Compliance], angle_rad: np.ndarray, velocity_rad_s: np.ndarray, dt_s: float
+    joints: list[Compliance], angle_rad: list[float], velocity_rad_s: list[float], dt_s: float
 ) -> tuple[list[float], list[float]]:
-    """Target velocities (rad/s) and torque limits (N m) of all compliant joints (vectorized
-    :meth:`Compliance.motor_command`)."""
-    k = np.array([j.elasticity for j in joints])
-    c = np.array([j.viscosity for j in joints])
-    force = -k * angle_rad - c * velocity_rad_s
-    target = np.where(force * velocity_rad_s < 0.0, 0.0, -angle_rad / dt_s)
-    return target.tolist(), np.abs(force).tolist()
+    """Target velocities (rad/s) and torque limits (N m) of several compliant joints
+    (:meth:`Compliance.motor_command` for each)."""
+    targets, limits = [], []
+    for joint, q, dq in zip(joints, angle_rad, velocity_rad_s, strict=True):
+        target, limit = joint.motor_command(q, dq, dt_s)
+        targets.append(target)
+        limits.append(limit)
+    return targets, limits
 
 
 @dataclass(frozen=True)

@@ -104,71 +104,71 @@ class Episode:
         cycle = gait.cycle_s
 
         com0 = world.com()
-        mass_frac = world.masses / world.masses.sum()
-        foot_ref = world.link_com_positions()[feet]
-        foot_max = 0.0
+        masses = (world.masses / world.masses.sum()).tolist()
+        link_ids = world.link_ids
+        positions = world.link_com_positions().tolist()
+        foot_ref = [positions[f] for f in feet]
+        foot_max2 = 0.0
+        stuck2 = term.stuck_distance_m**2
         steps = int(round(cfg.duration_s / dt))
         window_steps = max(1, int(round(term.stuck_window_s / dt)))
-        fall_z = term.fall_height_ratio * com0[2]
-        q, dq, tau = world.joint_states(idx)
+        fall_z = term.fall_height_ratio * float(com0[2])
+        q0, dq0, tau0 = world.joint_states(idx)
         if on_frame:
-            on_frame(0.0, world, q, dq, tau)
+            on_frame(0.0, world, q0, dq0, tau0)
+        q, dq = q0.tolist(), dq0.tolist()
         work_abs = 0.0
         speed_sum = 0.0
         terminated: str | None = None
-        com = com0
         n_osc = max(1, len(osc_pos))
         get_states, set_motors = pb.getJointStates, pb.setJointMotorControlArray
+        get_links, get_base = pb.getLinkStates, pb.getBasePositionAndOrientation
         k = 0
         for k in range(1, steps + 1):
             t_next = k * dt
             if comp_idx:
-                targets, limits = compliant_motor_commands(compliances, q[comp_pos], dq[comp_pos], dt)
-                set_motors(
-                    body,
-                    comp_idx,
-                    pb.VELOCITY_CONTROL,
-                    targetVelocities=targets,
-                    forces=limits,
-                    physicsClientId=c,
+                targets, limits = compliant_motor_commands(
+                    compliances, [q[p] for p in comp_pos], [dq[p] for p in comp_pos], dt
                 )
+                set_motors(body, comp_idx, pb.VELOCITY_CONTROL, targetVelocities=targets, forces=limits,
+                           physicsClientId=c)  # fmt: skip
             if osc_idx:
                 set_motors(
-                    body,
-                    osc_idx,
-                    pb.POSITION_CONTROL,
+                    body, osc_idx, pb.POSITION_CONTROL,
                     targetPositions=[o.target_rad(t_next) for o in oscillators],
                     targetVelocities=[o.target_velocity_rad_s(t_next) for o in oscillators],
-                    forces=forces,
-                    positionGains=pos_gains,
-                    velocityGains=vel_gains,
-                    physicsClientId=c,
-                )
+                    forces=forces, positionGains=pos_gains, velocityGains=vel_gains, physicsClientId=c,
+                )  # fmt: skip
             world.step()
             states = get_states(body, idx, physicsClientId=c)
             for p in osc_pos:
                 s = states[p]
                 work_abs += abs(s[3] * s[1]) * dt
                 speed_sum += abs(s[1]) * dt / n_osc
-            q = np.array([s[0] for s in states])
-            dq = np.array([s[1] for s in states])
-            positions = world.link_com_positions()
-            com = mass_frac @ positions
-            if not (math.isfinite(work_abs) and math.isfinite(float(com.sum() + q.sum() + dq.sum()))):
+            q = [s[0] for s in states]
+            dq = [s[1] for s in states]
+            positions = [get_base(body, physicsClientId=c)[0]]
+            positions += [s[0] for s in get_links(body, link_ids, physicsClientId=c)]
+            com_z = sum(m * p[2] for m, p in zip(masses, positions, strict=True))
+            if not math.isfinite(work_abs + com_z + sum(q) + sum(dq) + sum(p[0] + p[1] for p in positions)):
                 terminated = "unstable"
                 break
             if on_frame and k % frame_every == 0:
-                on_frame(t_next, world, q, dq, np.array([s[3] for s in states]))
-            if com[2] < fall_z:
+                on_frame(t_next, world, np.array(q), np.array(dq), np.array([s[3] for s in states]))
+            if com_z < fall_z:
                 terminated = "fell"
                 break
-            d = positions[feet] - foot_ref
-            foot_max = max(foot_max, float((d * d).sum(axis=1).max()) ** 0.5)
+            for f, ref in zip(feet, foot_ref, strict=True):
+                p = positions[f]
+                d2 = (p[0] - ref[0]) ** 2 + (p[1] - ref[1]) ** 2 + (p[2] - ref[2]) ** 2
+                if d2 > foot_max2:
+                    foot_max2 = d2
             if k % window_steps == 0:
-                if foot_max <= term.stuck_distance_m:
+                if foot_max2 <= stuck2:
                     terminated = "stuck"
                     break
-                foot_ref, foot_max = positions[feet], 0.0
+                foot_ref, foot_max2 = [positions[f] for f in feet], 0.0
+        com = np.array(masses) @ np.array(positions, dtype=float)
         sim_time = k * dt
         return self._result(com0, com, sim_time, work_abs, speed_sum, cycle, terminated)
 
