@@ -170,7 +170,12 @@ def main() -> int:
         f"  output jitter |interval - {period_ms:.0f} ms| at the device: p50 {j50:.3f} ms, p99 {j99:.3f} ms   "
         f"(target p99 < {TARGET_P99_JITTER_MS:.0f} ms: {'met' if j99 < TARGET_P99_JITTER_MS else 'MISSED'})"
     )
-    print(f"  publisher's own jitter (timer in this process): p99 {np.percentile(pub_jitter_ms, 99):.3f} ms")
+    added_ms = np.abs(np.diff(latency_ms))  # output interval minus input interval
+    print(
+        f"  publisher's own jitter (timer in this process): p99 {np.percentile(pub_jitter_ms, 99):.3f} ms; "
+        f"jitter added on the way (|change in latency|): p50 {np.percentile(added_ms, 50):.3f} ms, "
+        f"p99 {np.percentile(added_ms, 99):.3f} ms"
+    )
     sched = "SCHED_FIFO 10" if args.realtime else "normal scheduling"
     print(
         f"  machine: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f}, {sched}; noise floor during the "

@@ -13,8 +13,10 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -49,10 +51,26 @@ def main() -> None:
     best = sorted((results / "demo_best").glob("best_seed*.json"))
     fitness = {p.name: json.loads(p.read_text())["fitness"] for p in best}
     top = max(best, key=lambda p: fitness[p.name])
-    for log in sorted((logs / "demo").glob("*.mcap")):
+    for log in sorted((logs / "demo").glob("demo*.mcap")):
         run([exe("ppdw_evolve", "mcap_info"), str(log)])
     run([exe("ppdw_evolve", "report"), "--db", "results/demo.sqlite", "--out", str(reports)])
-    run([sys.executable, "-m", "ppdw_servo_bridge.demo_stream", str(top), "--seconds", "4"])
+    # The servo side: record joint_commands and joint_states while the best gait streams.
+    servo_log = logs / "demo" / "servo.mcap"
+    recorder = subprocess.Popen(
+        [exe("ppdw_evolve", "record"), "--ros-args", "-p", f"output:={servo_log}",
+         "-p", "topics:=['/joint_commands', '/joint_states']"],
+        cwd=REPO,
+    )  # fmt: skip
+    try:
+        time.sleep(2.0)
+        run([sys.executable, "-m", "ppdw_servo_bridge.demo_stream", str(top), "--seconds", "4"])
+    finally:
+        recorder.send_signal(signal.SIGINT)
+        try:
+            recorder.wait(15)
+        except subprocess.TimeoutExpired:
+            recorder.kill()
+    run([exe("ppdw_evolve", "mcap_info"), str(servo_log)])
     print("\n== demo outputs ==")
     print(f"database     : {results / 'demo.sqlite'}")
     print(f"best genomes : {', '.join(str(p) for p in best)}  (fitness {fitness})")

@@ -83,8 +83,11 @@ def test_robustness_cli_on_tiny_run(tiny_db, tmp_path, capsys):
     for r in doc["seeds"]:
         assert set(r["variants"]) == set(VARIANT_NAMES)
         assert r["nominal"]["fitness"] == bests[r["seed"]]["result"]["fitness"]
+        assert r["reproduced"] is True
+        assert set(r["kept"]) == set(VARIANT_NAMES)
     rows = [line for line in printed.splitlines() if line.startswith("| ") and not line.startswith("| seed")]
     assert len(rows) == len(completed)
+    assert "(differs)" not in printed
     for name in VARIANT_NAMES:
         assert name in printed
     # Markdown output and a seed filter.

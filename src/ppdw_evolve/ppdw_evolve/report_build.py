@@ -25,6 +25,7 @@ from .report_sim import (
     write_urdf,
 )
 from .robustness import ROBUST_MIN_KEPT, VARIANT_NAMES, markdown_table, run_robustness
+from .store import code_version
 
 log = logging.getLogger(__name__)
 
@@ -58,6 +59,11 @@ def _header(run: data.RunData) -> list[str]:
              md.table(["", "ours", "paper"], data.scale_rows(run)), ""]  # fmt: skip
     if data.paper_scale(run.body) is None:
         lines += ["The paper gives no GA scale for this body family.", ""]
+    now = code_version()
+    if now != i["code_version"]:
+        lines += [f"**Note:** this report re-simulates walkers (Figs. 5-7, robustness) with code version `{now}`; "
+                  f"the run was made with `{i['code_version']}`. If the simulator changed in between, re-simulated "
+                  "walkers may not reproduce their stored results (the robustness table flags it).", ""]  # fmt: skip
     return lines
 
 

@@ -122,6 +122,11 @@ class SeedRobustness:
         return float(d) / float(d0)
 
     @property
+    def reproduced(self) -> bool:
+        """True if the nominal re-evaluation gives the stored fitness (the simulator is unchanged)."""
+        return self.nominal.get("fitness") == self.stored.get("fitness")
+
+    @property
     def robust(self) -> bool | None:
         """No fall and >= ROBUST_MIN_KEPT under every perturbation (None: nominal did not walk)."""
         ks = [self.kept(n) for n in self.variants]
@@ -152,7 +157,8 @@ class RobustnessReport:
     def to_dict(self) -> dict:
         """JSON-safe dict."""
         return {"run": self.run_name, "skipped_seeds": self.skipped, "perturbations": list(VARIANT_NAMES),
-                "seeds": [{"seed": r.seed, "stored": r.stored, "nominal": r.nominal, "variants": r.variants,
+                "seeds": [{"seed": r.seed, "stored": r.stored, "nominal": r.nominal, "reproduced": r.reproduced,
+                           "variants": r.variants,
                            "kept": {n: r.kept(n) for n in VARIANT_NAMES}, "robust": r.robust}
                           for r in self.rows]}  # fmt: skip
 
@@ -197,16 +203,20 @@ def _cell(row: SeedRobustness, name: str) -> str:
 
 def markdown_table(rep: RobustnessReport) -> str:
     """The robustness table (one row per seed, one column per perturbation) as Markdown."""
-    head = ["seed", "nominal distance (m)", *VARIANT_NAMES, "min kept", "robust"]
+    head = ["seed", "stored distance (m)", "re-run distance (m)", *VARIANT_NAMES, "min kept", "robust"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rep.rows:
         ks = [k for n in VARIANT_NAMES if (k := r.kept(n)) is not None]
-        cells = [str(r.seed), f"{r.nominal['distance_m']:.2f}", *(_cell(r, n) for n in VARIANT_NAMES),
+        cells = [str(r.seed), f"{r.stored['distance_m']:.2f}", f"{r.nominal['distance_m']:.2f}" + ("" if r.reproduced else " (differs)"),
+                 *(_cell(r, n) for n in VARIANT_NAMES),
                  f"{min(ks):.2f}" if ks else "-", {True: "yes", False: "no", None: "-"}[r.robust]]  # fmt: skip
         lines.append("| " + " | ".join(cells) + " |")
     if not rep.rows:
         lines.append("| (no seed's best completed its episode) |" + " |" * (len(head) - 1))
     text = "\n".join(lines)
+    if not all(r.reproduced for r in rep.rows):
+        text += ("\n\n(differs): the nominal re-run does not reproduce the stored result, so the simulator changed "
+                 "since the run (see its code version); ratios are to the re-run.")  # fmt: skip
     if rep.skipped:
         text += f"\n\nSkipped (best walker fell or got stuck at nominal physics): seeds {rep.skipped}."
     return text

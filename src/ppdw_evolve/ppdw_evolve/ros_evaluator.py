@@ -35,13 +35,15 @@ from .evaluators import EvaluationError, Evaluator
 log = logging.getLogger(__name__)
 RECORD_ONLY_KEYS = ("loci", "config", "episode")
 PR_SET_PDEATHSIG = 1
+try:  # loaded here, not in the child: between fork and exec only the prctl call runs
+    _LIBC: ctypes.CDLL | None = ctypes.CDLL("libc.so.6", use_errno=True)
+except OSError:
+    _LIBC = None
 
 
 def _die_with_parent() -> None:  # runs in the child between fork and exec
-    try:
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
-    except OSError:
-        pass
+    if _LIBC is not None:
+        _LIBC.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
 
 
 def sim_executable() -> Path:
