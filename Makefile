@@ -34,6 +34,16 @@ demo: build
 test: build
 	$(SETUP) && $(VPY) -m pytest -q tests
 
+EVOLVE := ros_ws/install/ppdw_evolve/lib/ppdw_evolve
+REPLICATE_DB := results/replicate_exp2.sqlite
+
+# The affordable replication of the paper's second experiment (~30-40 min on 2 cores), then its
+# report. Interrupted? Run it again: it resumes from the last committed generation.
+replicate: build
+	$(SETUP) && $(EVOLVE)/evolve --ros-args -p config:=configs/replicate_exp2.yaml -p workers:=2 \
+	  -p db:=$(REPLICATE_DB) $(if $(wildcard $(REPLICATE_DB)),-p resume:=true) && \
+	  $(EVOLVE)/report --db $(REPLICATE_DB) --out reports/replicate_exp2
+
 bench: build
 	$(SETUP) && for b in bench/bench_*.py; do $(VPY) $$b || exit 1; done
 
