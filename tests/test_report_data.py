@@ -95,3 +95,35 @@ def test_markdown_and_html():
     html = to_html(md, "T")
     assert "<h1>T</h1>" in html and "<td>1</td>" in html and "<th>a</th>" in html
     assert '<img alt="f" src="f.png"' in html and "<code>code</code>" in html
+
+
+def test_exploit_flag_and_ranking():
+    """A walker faster than EXPLOIT_SPEED_M_S is ranked after plausible ones and not counted in Table 10."""
+    from ppdw_evolve.report_data import EXPLOIT_SPEED_M_S, Walker, best_overall, ranked, table_walkers
+    from ppdw_evolve.report_exp2 import fig12_points, table10
+    from ppdw_sim.families import decode
+    from ppdw_sim.genome import genome_length
+
+    loci = [0.0] * genome_length("biped_single_actuator")  # actuated_set choice 2 -> knee
+    spec = decode("biped_single_actuator", loci)
+
+    def walker(seed, distance, terminated=None, eff=100.0):
+        r = {"fitness": -1.0 if terminated else distance, "distance_m": distance, "sim_time_s": 6.0,
+             "terminated": terminated, "efficiency_paper_j_per_m": eff, "energy_paper_j": 1000.0,
+             "walking_cycle_s": 1.0}  # fmt: skip
+        return Walker(seed, 0, 0, loci, r, spec)
+
+    fast = walker(0, 6.0 * EXPLOIT_SPEED_M_S + 0.1, eff=1.0)
+    ok1, ok2 = walker(1, 3.0, eff=500.0), walker(2, 1.0, eff=200.0)
+    fell = walker(3, 0.4, terminated="fell")
+    ws = [fast, ok1, ok2, fell]
+    assert fast.exploit and fast.status == "exploit" and not fast.plausible_walker
+    assert not ok1.exploit and ok1.status == "completed" and fell.status == "fell"
+    assert [w.seed for w in ranked(ws)] == [2, 1, 0, 3]
+    assert [w.seed for w in table_walkers(ws, 9)] == [2, 1]
+    assert best_overall(ws) is ok1
+    t10 = table10(ws)
+    assert t10["knee"]["seeds"] == 4 and t10["knee"]["exploits"] == [0] and t10["knee"]["seed"] == 1
+    assert t10["knee"]["walked"] == 2
+    assert t10["knee"]["efficiency_kj_per_m"] == pytest.approx(6.0 / 3.0)  # 6 cycles x 1 kJ / 3 m
+    assert {p["seed"] for p in fig12_points(ws)} == {1, 2, 3}

@@ -118,6 +118,9 @@ class Client:
             )
         )
         assert ok and sim.proc.poll() is None, f"sim {ns} did not come up:\n{sim.output()}"
+        # The client sees the service before the server may have matched our response reader
+        # (DDS discovery is not simultaneous): give it a moment, or the first answer can be lost.
+        self.spin_until(lambda: False, timeout=1.0)
 
     def set(self, ns: str, name: str, value, ptype=Parameter.Type.DOUBLE_ARRAY):
         req = SetParameters.Request(parameters=[Parameter(name, ptype, value).to_parameter_msg()])

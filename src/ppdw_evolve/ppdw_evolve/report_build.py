@@ -73,7 +73,10 @@ def _fig4(run: data.RunData, out: Path) -> list[str]:
     title = f"{run.info['config_name']}: {len(run.seeds)} seeds, {ga.generations} generations, {ga.population} population"
     if ref:
         title += f" (paper: {ref.seeds} seeds, {ref.generations} generations, {ref.population} population)"
-    figs.fig4_fitness(run.generations, out / "fig4_fitness.png", title)
+    if ref:
+        title = title.replace(" (paper:", "\n(paper:")
+    cap = data.EXPLOIT_SPEED_M_S * run.config.duration_s
+    figs.fig4_fitness(run.generations, out / "fig4_fitness.png", title, cap_m=cap)
     never = [s for s, rows in run.generations.items() if rows and rows[-1]["best_fitness"] <= -1.0]
     return ["## Fig. 4: best fitness per generation", "", md.image("fig4_fitness.png", "Fig. 4"), "",
             f"One line per seed. Seeds whose best is still -1 (no genome completed the episode): {never or 'none'}.",
@@ -88,13 +91,17 @@ def _tables678(run: data.RunData, top: int) -> list[str]:
     return [
         "## Table 6: the best walkers, by energy efficiency", "",
         f"The best walker of each seed, completed episodes first, ordered by equation 3's efficiency (lower is "
-        f"better), at most {top} rows. Distance is the COG's forward displacement over {run.config.duration_s:g} s. "
+        f"better), at most {top} rows. 'exploit': completed faster than {data.EXPLOIT_SPEED_M_S:g} m/s, which these "
+        "bodies cannot walk (a simulator exploit, cf. the robustness table); ranked after the plausible walkers "
+        "and not counted in Tables 7, 8 and 10. "
+        f"Distance is the COG's forward displacement over {run.config.duration_s:g} s. "
         "Efficiency = equation 2's energy per walking cycle / distance per cycle (J/m); cost of transport = "
         "sum |tau dq| dt / (m g distance). Actuated DOFs count the paper's four types (upper and lower hip = hip).",
         "", md.table6_ours(rows), "", "The paper's Table 6 (best 9 of 30 seeds, walking > 7 m in 10 s; its "
         "efficiency was 'calculated with average torque 25 Nm'):", "", md.table6_paper(), "",
         "## Table 7: compliant joints among those walkers", "",
         f"Counted once per contralateral set, over the {len(counted)} Table 6 walkers that completed their episode "
+        "(exploits excluded) "
         "(the paper: its 9 walkers; it has no torso column).", "",
         md.table7(data.table7_counts(counted, sets), len(counted), run.body in data.BIPED_BODIES), "",
         "## Table 8: compliant joints classified by elasticity Ce and viscosity Cv", "",
@@ -173,7 +180,9 @@ def _table10(run: data.RunData, out: Path) -> list[str]:
         f"Each of the {len(run.walkers)} seeds' best walker is counted under its actuated joint (Table 9's "
         "selection). Max distance, energy and efficiency are those of the type's best walker; energy is "
         "equation 2 summed over its episode (energy per cycle x episode time / cycle; the paper's '6 seconds'), "
-        "efficiency = that energy / distance (= equation 3, in kJ/m).", "",
+        "efficiency = that energy / distance (= equation 3, in kJ/m). Exploits (faster than "
+        f"{data.EXPLOIT_SPEED_M_S:g} m/s) are counted under their type but never taken as its best, and left out "
+        "of Fig. 12.", "",
         md.table10(t10, run.config.duration_s), "", md.image("fig12_energy_distance.png", "Fig. 12"), "",
         "One marker per seed's best walker (hollow: it fell or got stuck; its energy is up to then); grey stars: "
         "the paper's Table 10 best walkers. The paper places hip walkers around the centre, knee walkers around "
@@ -186,18 +195,24 @@ def _pictures(run: data.RunData, out: Path, render: bool) -> list[str]:
     head = ["## Figs. 5 / 14: the best walker", ""]
     if best is None:
         return head + ["No generation committed yet.", ""]
-    write_urdf(best.spec, out / "best_walker.urdf", f"{run.info['config_name']}_seed{best.seed}")
-    lines = [f"Seed {best.seed}, generation {best.generation}: {best.actuated_type} actuated, fitness "
-             f"{best.fitness:.3f} m ({'completed' if best.walked else best.result.get('terminated')}). "
-             "Body: [best_walker.urdf](best_walker.urdf).", ""]  # fmt: skip
-    if render:
-        render_best(best.spec, run.config, out, "best_walker")
-        lines += [
-            md.image("best_walker_filmstrip.png", "filmstrip"),
-            "",
-            "Animation: [best_walker.gif](best_walker.gif)",
-            "",
-        ]
+    shown = [(best, "best_walker")]
+    exploits = data.exploits(run.walkers)
+    if exploits and exploits[0] is not best:
+        shown.append((exploits[0], "exploit_walker"))
+    lines: list[str] = []
+    for w, stem in shown:
+        write_urdf(w.spec, out / f"{stem}.urdf", f"{run.info['config_name']}_seed{w.seed}")
+        what = "The best plausible walker" if stem == "best_walker" else "The best exploit (for comparison)"
+        lines += [f"{what}: seed {w.seed}, generation {w.generation}, {w.actuated_type} actuated, fitness "
+                  f"{w.fitness:.3f} m ({w.status}). Body: [{stem}.urdf]({stem}.urdf).", ""]  # fmt: skip
+        if render:
+            render_best(w.spec, run.config, out, stem)
+            lines += [
+                md.image(f"{stem}_filmstrip.png", "filmstrip"),
+                "",
+                f"Animation: [{stem}.gif]({stem}.gif)",
+                "",
+            ]
     return head + lines
 
 
@@ -218,6 +233,8 @@ def _robustness(run: data.RunData, out: Path, workers: int) -> list[str]:
             out / "robustness.png",
         )
         lines += [md.image("robustness.png", "robustness"), ""]
+    robust = [r.seed for r in rep.rows if r.robust]
+    lines += [f"Robust walkers (the ones worth building): seeds {robust or 'none'}.", ""]
     return lines
 
 

@@ -24,6 +24,9 @@ from .store import ResultsStore, StoreError
 SINGLE_ACTUATOR_BODY = "biped_single_actuator"
 BIPED_BODIES = ("biped", "biped_single_actuator", "biped_active")
 CLASSES = ("free", "suspension", "fixed")
+EXPLOIT_SPEED_M_S = 3.0
+"""Mean COG speed (m/s) above which a walker is flagged as a simulator exploit: these 20 kg bodies with
+legs of at most 1 m and cycles of 0.5-1.5 s cannot walk that fast (the best plausible ones make ~1 m/s)."""
 
 
 class ReportError(StoreError):
@@ -45,6 +48,24 @@ class Walker:
     def walked(self) -> bool:
         """True if the episode ran to its end (no fall / stuck / unstable termination)."""
         return self.result.get("terminated") is None
+
+    @property
+    def exploit(self) -> bool:
+        """True if its mean speed exceeds EXPLOIT_SPEED_M_S (physically implausible: a simulator exploit)."""
+        d, t = finite(self.result.get("distance_m")), finite(self.result.get("sim_time_s"))
+        return d is not None and t is not None and t > 0 and abs(d) / t > EXPLOIT_SPEED_M_S
+
+    @property
+    def status(self) -> str:
+        """'completed', 'exploit' (completed faster than EXPLOIT_SPEED_M_S) or the termination."""
+        if not self.walked:
+            return str(self.result.get("terminated"))
+        return "exploit" if self.exploit else "completed"
+
+    @property
+    def plausible_walker(self) -> bool:
+        """Completed its episode and is not an exploit: what Tables 7, 8 and 10 count."""
+        return self.walked and not self.exploit
 
     @property
     def fitness(self) -> float:
@@ -202,11 +223,13 @@ def paper_scale(body: str) -> paper.Scale | None:
 
 
 def ranked(walkers: Sequence[Walker]) -> list[Walker]:
-    """Walkers ordered as Table 6: completed episodes by efficiency (lower first, none last), then the rest by fitness."""
+    """Walkers ordered as Table 6: completed plausible episodes by efficiency (lower first, none last),
+    then exploits, then the rest by fitness."""
 
     def key(w: Walker) -> tuple:
         eff = finite(w.result.get("efficiency_paper_j_per_m"))
-        return (not w.walked, eff is None, eff if eff is not None else 0.0, -w.fitness, w.seed)
+        group = 0 if w.plausible_walker else (1 if w.walked else 2)
+        return (group, eff is None, eff if eff is not None else 0.0, -w.fitness, w.seed)
 
     return sorted(walkers, key=key)
 
@@ -228,14 +251,15 @@ def table6_rows(walkers: Sequence[Walker], top: int) -> list[dict]:
                 "actuated_sets": list(w.spec.actuated_sets),
                 "actuated_dofs": len(paper_types(w.spec.actuated_sets)),
                 "terminated": r.get("terminated"),
+                "status": w.status,
             }
         )
     return rows
 
 
 def table_walkers(walkers: Sequence[Walker], top: int) -> list[Walker]:
-    """The walkers Tables 7 and 8 count: Table 6's walkers that completed their episode."""
-    return [w for w in ranked(walkers)[:top] if w.walked]
+    """The walkers Tables 7 and 8 count: Table 6's walkers that completed their episode (no exploits)."""
+    return [w for w in ranked(walkers)[:top] if w.plausible_walker]
 
 
 def table7_counts(walkers: Sequence[Walker], sets: Sequence[str]) -> dict[str, int]:
@@ -260,18 +284,26 @@ def table8_counts(details: Sequence[dict]) -> dict[str, int]:
     return {c: sum(1 for d in details if d["class"] == c) for c in CLASSES}
 
 
+def _best(pool: Sequence[Walker]) -> Walker | None:
+    """Highest fitness, non-exploits first (ties: lowest seed)."""
+    return max(pool, key=lambda w: (not w.exploit, w.fitness, -w.seed)) if pool else None
+
+
 def best_compliant(walkers: Sequence[Walker]) -> Walker | None:
-    """The highest-fitness walker with at least one compliant joint."""
-    pool = [w for w in walkers if w.compliant_sets]
-    return max(pool, key=lambda w: (w.fitness, -w.seed)) if pool else None
+    """The best (non-exploit first) walker with at least one compliant joint."""
+    return _best([w for w in walkers if w.compliant_sets])
 
 
 def best_active(walkers: Sequence[Walker]) -> Walker | None:
-    """The highest-fitness walker without compliant joints (the paper's actively controlled walker)."""
-    pool = [w for w in walkers if not w.compliant_sets and w.spec.actuated_sets]
-    return max(pool, key=lambda w: (w.fitness, -w.seed)) if pool else None
+    """The best (non-exploit first) walker without compliant joints (the paper's actively controlled walker)."""
+    return _best([w for w in walkers if not w.compliant_sets and w.spec.actuated_sets])
 
 
 def best_overall(walkers: Sequence[Walker]) -> Walker | None:
-    """The run's best walker (highest fitness; ties: lowest seed)."""
-    return max(walkers, key=lambda w: (w.fitness, -w.seed)) if walkers else None
+    """The run's best walker: highest fitness among non-exploits (ties: lowest seed)."""
+    return _best(walkers)
+
+
+def exploits(walkers: Sequence[Walker]) -> list[Walker]:
+    """Walkers flagged as simulator exploits, best first."""
+    return sorted((w for w in walkers if w.exploit), key=lambda w: -w.fitness)

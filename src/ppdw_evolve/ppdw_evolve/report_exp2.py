@@ -21,14 +21,17 @@ def table10(walkers: Sequence[Walker]) -> dict[str, dict]:
 
     ``distance_m`` / ``energy_kj`` are that walker's (energy: equation 2 summed over its episode);
     ``efficiency_kj_per_m`` = energy_kj / distance_m (equals efficiency_paper_j_per_m / 1000).
+    Exploits (``Walker.exploit``) are counted in ``seeds`` and ``exploits`` but never chosen as the best.
     """
     out: dict[str, dict] = {}
     for t in paper.TABLE10_TYPES:
         group = [w for w in walkers if single_actuator_type(w) == t]
-        row: dict = {"seeds": len(group), "walked": sum(w.walked for w in group), "seed": None,
+        row: dict = {"seeds": len(group), "walked": sum(w.plausible_walker for w in group),
+                     "exploits": [w.seed for w in group if w.exploit], "seed": None,
                      "distance_m": None, "fell": None, "energy_kj": None, "efficiency_kj_per_m": None}  # fmt: skip
-        if group:
-            best = max(group, key=lambda w: (w.fitness, finite(w.result.get("distance_m")) or -math.inf))
+        pool = [w for w in group if not w.exploit]
+        if pool:
+            best = max(pool, key=lambda w: (w.fitness, finite(w.result.get("distance_m")) or -math.inf))
             d = finite(best.result.get("distance_m"))
             e = energy_episode_kj(best.result)
             row.update(seed=best.seed, distance_m=d, fell=not best.walked, energy_kj=e)
@@ -39,9 +42,11 @@ def table10(walkers: Sequence[Walker]) -> dict[str, dict]:
 
 
 def fig12_points(walkers: Sequence[Walker]) -> list[dict]:
-    """One point per seed's best: actuated type, distance (m), episode energy (kJ), completed or not."""
+    """One point per seed's best (exploits left out): actuated type, distance (m), episode energy (kJ), completed."""
     pts = []
     for w in walkers:
+        if w.exploit:
+            continue
         d, e = finite(w.result.get("distance_m")), energy_episode_kj(w.result)
         if d is not None and e is not None:
             pts.append(

@@ -31,16 +31,33 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
-def fig4_fitness(generations: dict[int, list[dict]], path: Path, title: str) -> Path:
-    """Fig. 4: best fitness (m) per generation, one line per seed."""
+def fig4_fitness(
+    generations: dict[int, list[dict]], path: Path, title: str, cap_m: float | None = None
+) -> Path:
+    """Fig. 4: best fitness (m) per generation, one line per seed.
+
+    Seeds whose best exceeds ``cap_m`` (simulator exploits) are drawn dashed and the y axis is cut at
+    the largest value below the cap, so they do not flatten the other curves.
+    """
     fig, ax = plt.subplots(figsize=(7, 4))
+    below: list[float] = []
+    off: list[str] = []
     for seed, rows in sorted(generations.items()):
         g = [r["generation"] + 1 for r in rows]
-        ax.plot(g, [r["best_fitness"] for r in rows], lw=1, label=f"seed {seed}")
+        y = [r["best_fitness"] for r in rows]
+        over = cap_m is not None and max(y, default=0.0) > cap_m
+        below += [v for v in y if cap_m is None or v <= cap_m]
+        if over:
+            off.append(f"seed {seed} ({max(y):.0f} m)")
+        ax.plot(g, y, lw=1, ls="--" if over else "-", label=f"seed {seed}")
+    if off and below:
+        top = max(below)
+        ax.set_ylim(min(below) - 0.3, top + 0.1 * (top + 1.0) + 0.1)
+        title += "\noff scale (exploits): " + ", ".join(off)
     ax.axhline(-1.0, color="grey", lw=0.6, ls=":")
     ax.set_xlabel("generation")
     ax.set_ylabel("best fitness = distance (m); -1 = fell/stuck")
-    ax.set_title(title, fontsize=9)
+    ax.set_title(title, fontsize=8)
     if 0 < len(generations) <= 12:
         ax.legend(fontsize=7, ncol=2)
     return _save(fig, path)
@@ -55,7 +72,7 @@ def fig6_angles(trajs: Sequence[Trajectory], path: Path) -> Path:
             if joint in t.angles_rad:
                 ax.plot(t.t_s, np.degrees(t.angles_rad[joint]), lw=1, label=t.label)
         ax.set_ylabel(f"{joint} (deg)")
-        ax.legend(fontsize=7)
+    axes[0, 0].legend(fontsize=7, loc="upper right")
     axes[-1, 0].set_xlabel("time (s)")
     return _save(fig, path)
 
@@ -74,7 +91,7 @@ def fig7_spectra(trajs: Sequence[Trajectory], path: Path, f_max_hz: float = 5.0)
                     ax.axvline(1.0 / t.cycle_s, color=line.get_color(), lw=0.6, ls="--")
         ax.axvline(paper.FIG7_KNEE_PEAK_HZ, color="grey", lw=0.8, ls=":", label="paper: knee peak 2 Hz")
         ax.set_ylabel(f"|DFT| {joint} (deg)")
-        ax.legend(fontsize=7)
+    axes[0, 0].legend(fontsize=7, loc="upper right")
     axes[-1, 0].set_xlabel("frequency (Hz); dashed: oscillator frequency 1/T")
     return _save(fig, path)
 
@@ -102,6 +119,10 @@ def fig12_scatter(points: Sequence[dict], path: Path) -> Path:
                         xytext=(4, 4), textcoords="offset points")  # fmt: skip
     ax.set_xlabel("distance travelled (m)")
     ax.set_ylabel("energy consumption (kJ, eq. 2 over the episode)")
+    if points and all(p["energy_kj"] > 0 for p in points):
+        ax.set_yscale("log")
+    elif points:
+        ax.set_yscale("symlog", linthresh=0.1)
     ax.legend(fontsize=7)
     return _save(fig, path)
 

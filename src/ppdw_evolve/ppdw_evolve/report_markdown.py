@@ -45,12 +45,12 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
 def table6_ours(rows: Sequence[dict]) -> str:
     """Our Table 6 (rows of :func:`report_data.table6_rows`)."""
     head = ["rank", "seed", "gen", "distance (m)", "cycle (s)", "angular velocity (rad/s)",
-            "efficiency (J/m, eq. 3)", "cost of transport", "actuated sets", "actuated DOFs", "termination"]  # fmt: skip
+            "efficiency (J/m, eq. 3)", "cost of transport", "actuated sets", "actuated DOFs", "status"]  # fmt: skip
     out = []
     for i, r in enumerate(rows, 1):
         out.append([i, r["seed"], r["generation"], fmt(r["distance_m"]), fmt(r["cycle_s"]),
                     fmt(r["angular_velocity_rad_s"]), fmt(r["efficiency_j_per_m"], 1), fmt(r["cost_of_transport"], 3),
-                    "+".join(r["actuated_sets"]) or "none", r["actuated_dofs"], r["terminated"] or "completed"])  # fmt: skip
+                    "+".join(r["actuated_sets"]) or "none", r["actuated_dofs"], r["status"]])  # fmt: skip
     return table(head, out)
 
 
@@ -100,7 +100,8 @@ def table10(ours: dict[str, dict], duration_s: float) -> str:
         r, p = ours[t], paper.TABLE10[t]
         dist = fmt(r["distance_m"]) + (" (fell)" if r["fell"] else "")
         pdist = fmt(p["distance_m"]) + (" (fall)" if p["fell"] else "")
-        rows.append([t, f"{r['seeds']} ({r['walked']} completed)", p["seeds"], fmt(r["seed"]), dist, pdist,
+        ex = f", exploit: seed {', '.join(map(str, r['exploits']))}" if r["exploits"] else ""
+        rows.append([t, f"{r['seeds']} ({r['walked']} completed{ex})", p["seeds"], fmt(r["seed"]), dist, pdist,
                      fmt(r["energy_kj"], 1), fmt(p["energy_kj"], 0), fmt(r["efficiency_kj_per_m"], 1),
                      fmt(p["efficiency_kj_per_m"], 1)])  # fmt: skip
     return table(head, rows)

@@ -153,15 +153,22 @@ class RosEvaluator(Evaluator):
                     raise EvaluationError(f"sim {w.fqn} exited with code {w.process.returncode} at start")
                 if time.monotonic() > deadline:
                     raise EvaluationError(f"sim {w.fqn}: no parameter service after {timeout_s:.0f} s")
-        for w in self._sims.values():
-            self._send_config(w)
-        with self._cv:
-            if not self._cv.wait_for(
-                lambda: all(w.ready for w in self._sims.values()) or self._error, timeout_s
-            ):
+        # A service can be visible to us before the server has matched our response reader, so an
+        # answer may be lost: re-send the (idempotent) config until every node has acknowledged it.
+        while True:
+            for w in self._sims.values():
+                if not w.ready:
+                    self._send_config(w)
+            with self._cv:
+                done = self._cv.wait_for(
+                    lambda: all(w.ready for w in self._sims.values()) or self._error, 2.0
+                )
+                if self._error:
+                    raise EvaluationError(self._error)
+            if done:
+                return
+            if time.monotonic() > deadline:
                 raise EvaluationError("sim nodes did not accept the config in time")
-            if self._error:
-                raise EvaluationError(self._error)
 
     def _send_config(self, w: SimWorker) -> None:
         self._set(w, [Parameter("config", Parameter.Type.STRING, self.config_path)], self._on_config)
@@ -243,8 +250,10 @@ class RosEvaluator(Evaluator):
             timed_out = w.busy_with is not None and now - w.sent_at > self.timeout_s
             if w.busy_with is not None and (not w.alive or timed_out):
                 if timed_out and w.alive:
+                    # Re-queue; the node stays in use (a lost request or a slow episode is not death)
+                    # but waits a moment so that another idle node takes the genome first.
                     log.warning("sim %s passed episode_timeout_s on genome %d; re-queued", w.fqn, w.busy_with)
-                    w.alive = False  # do not trust it with more work
+                    w.retry_at = now + 1.0
                 if w.busy_with not in self._results:
                     self._queue.insert(0, w.busy_with)
                 w.busy_with = None
