@@ -27,7 +27,7 @@ def render_walk(
 
     def grab(t_s, world, q, dq, tau) -> None:
         com = world.com()
-        frames.append(world.render(size[0], size[1], np.array([com[0], com[1], 0.4])))
+        frames.append(world.render(size[0], size[1], np.array([com[0], com[1], com[2]]), distance_m=2.0))
 
     result = Episode(spec, config).run(on_frame=grab, frame_every=every, renderable=True)
     if gif:
