@@ -137,7 +137,14 @@ def main(args: list[str] | None = None) -> None:
     node = EvolveNode()
     executor = SingleThreadedExecutor()
     executor.add_node(node)
-    spinner = threading.Thread(target=executor.spin, daemon=True)
+
+    def spin() -> None:
+        try:
+            executor.spin()
+        except ExternalShutdownException:  # SIGINT/SIGTERM: main() reports it
+            pass
+
+    spinner = threading.Thread(target=spin, daemon=True)
     spinner.start()
     status = 0
     job = None
@@ -155,9 +162,14 @@ def main(args: list[str] | None = None) -> None:
         )
         status = 130
     except Exception as exc:  # report, clean up, exit non-zero: never a bare traceback
-        node.get_logger().error(f"evolve failed: {exc!r}")
-        logging.getLogger("ppdw_evolve").debug("traceback", exc_info=True)
-        status = 1
+        if not node.context.ok():  # SIGTERM/SIGINT shut the context down mid-call
+            print("evolve: interrupted: the last committed generation is kept; resume with resume:=true",
+                  file=sys.stderr, flush=True)  # fmt: skip
+            status = 130
+        else:
+            node.get_logger().error(f"evolve failed: {exc!r}")
+            logging.getLogger("ppdw_evolve").debug("traceback", exc_info=True)
+            status = 1
     finally:
         if job is not None:
             job.close()
