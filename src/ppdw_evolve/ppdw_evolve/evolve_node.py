@@ -26,6 +26,7 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayou
 from .evolve_job import EvolveJob, JobError, JobSettings
 
 BACKENDS = ("ros", "local", "dask")
+INTERRUPTED = "evolve: interrupted: the last committed generation is kept; resume with resume:=true"
 
 
 class EvolveNode(Node):
@@ -156,20 +157,17 @@ def main(args: list[str] | None = None) -> None:
     except JobError as exc:
         node.get_logger().error(str(exc))
         status = 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        node.get_logger().warning(
-            "interrupted: the last committed generation is kept; resume with resume:=true"
-        )
-        status = 130
     except Exception as exc:  # report, clean up, exit non-zero: never a bare traceback
-        if not node.context.ok():  # SIGTERM/SIGINT shut the context down mid-call
-            print("evolve: interrupted: the last committed generation is kept; resume with resume:=true",
-                  file=sys.stderr, flush=True)  # fmt: skip
+        if isinstance(exc, ExternalShutdownException) or not node.context.ok():  # SIGINT/SIGTERM
+            print(INTERRUPTED, file=sys.stderr, flush=True)
             status = 130
         else:
             node.get_logger().error(f"evolve failed: {exc!r}")
             logging.getLogger("ppdw_evolve").debug("traceback", exc_info=True)
             status = 1
+    except KeyboardInterrupt:
+        print(INTERRUPTED, file=sys.stderr, flush=True)
+        status = 130
     finally:
         if job is not None:
             job.close()
