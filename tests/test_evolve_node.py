@@ -213,3 +213,41 @@ def test_sigint_stops_sims_and_keeps_committed(tmp_path):
     assert not wait_no_sims()
     with ResultsStore.open_readonly(db) as store:
         assert store.last_generation(0) is not None
+
+
+@pytest.mark.timeout(120)
+def test_progress_and_best_topics(tmp_path):
+    import rclpy
+    from diagnostic_msgs.msg import DiagnosticStatus
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+    from std_msgs.msg import Float64MultiArray
+
+    ctx = Context()
+    rclpy.init(context=ctx)
+    node = rclpy.create_node(f"progress_probe_{os.getpid()}", context=ctx)
+    executor = SingleThreadedExecutor(context=ctx)
+    executor.add_node(node)
+    progress: list[DiagnosticStatus] = []
+    best: list[Float64MultiArray] = []
+    node.create_subscription(DiagnosticStatus, "/evolve/progress", progress.append, 100)
+    node.create_subscription(Float64MultiArray, "/evolve/best", best.append, 100)
+    try:
+        proc = subprocess.Popen(evolve_cmd(tmp_path / "run.sqlite", "-p", "backend:=local", "-p", "workers:=1",
+                                           "-p", "generations:=6"), cwd=REPO,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+        deadline = time.monotonic() + 90
+        while proc.poll() is None and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        for _ in range(20):
+            executor.spin_once(timeout_sec=0.05)
+        assert proc.returncode == 0
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=ctx)
+    assert progress, "no ~/progress message"
+    last = {kv.key: kv.value for kv in progress[-1].values}
+    assert {"seed", "generation", "best", "mean", "evals_per_s", "eta_s"} <= set(last)
+    assert "evals/s" in progress[-1].message and "ETA" in progress[-1].message
+    assert best and len(best[-1].data) == 10 and "fitness=" in best[-1].layout.dim[0].label
