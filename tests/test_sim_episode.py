@@ -158,15 +158,29 @@ def test_nan_joint_velocity_is_unstable(monkeypatch):
     json.dumps(r.to_dict(), allow_nan=False)
 
 
-@pytest.mark.parametrize(
-    ("body", "config", "loci"),
-    [
-        ("ppdw_quadruped", "ppdw_quadruped", PPDW_QUAD_WALKER),
-        ("ppdw_biped", "ppdw_biped", PPDW_BIPED_WALKER),
-    ],
-)
-def test_fitness_is_forward_cog_distance_when_not_terminated(body, config, loci):
-    config = cfg(config)
+_WALKERS: dict[str, list[float]] = {}
+
+
+def find_walker(body: str) -> list[float]:
+    """The first genome of a fixed random sequence that completes its episode moving forward
+    (searched at run time, so the test does not depend on a genome tuned to one simulator version)."""
+    if body not in _WALKERS:
+        rng = np.random.default_rng(2026)
+        for _ in range(600):
+            loci = G.random_loci(body, rng).tolist()
+            r = evaluate_loci(cfg(body), loci)
+            if r["terminated"] is None and r["distance_m"] > 0.05:
+                _WALKERS[body] = loci
+                break
+        else:
+            raise AssertionError(f"no {body} genome of 600 random ones walks forward for a whole episode")
+    return _WALKERS[body]
+
+
+@pytest.mark.timeout(120)
+@pytest.mark.parametrize("body", ["ppdw_quadruped", "ppdw_biped"])
+def test_fitness_is_forward_cog_distance_when_not_terminated(body):
+    config, loci = cfg(body), find_walker(body)
     coms = []
     r = Episode(decode(body, loci), config).run(
         on_frame=lambda t, world, q, dq, tau: coms.append(world.com()), frame_every=10
@@ -264,15 +278,10 @@ def test_paper_energy_is_equation_2_as_documented(spinner_runs):
         )
 
 
-@pytest.mark.parametrize(
-    ("body", "config", "loci"),
-    [
-        ("ppdw_quadruped", "ppdw_quadruped", PPDW_QUAD_WALKER),
-        ("ppdw_biped", "ppdw_biped", PPDW_BIPED_WALKER),
-    ],
-)
-def test_efficiency_and_cost_of_transport_formulas(body, config, loci):
-    config = cfg(config)
+@pytest.mark.timeout(120)
+@pytest.mark.parametrize("body", ["ppdw_quadruped", "ppdw_biped"])
+def test_efficiency_and_cost_of_transport_formulas(body):
+    config, loci = cfg(body), find_walker(body)
     spec = decode(body, loci)
     r = Episode(spec, config).run()
     assert r.terminated is None and r.distance_m > 0

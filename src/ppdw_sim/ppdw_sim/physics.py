@@ -19,6 +19,9 @@ from ppdw_sim.body import WalkerSpec
 from ppdw_sim.config import PhysicsConfig
 from ppdw_sim.urdf import to_urdf
 
+MAX_JOINT_VELOCITY_RAD_S = 1000.0  # pybullet clamps joint speed (default 100); a clamp that is hit
+# changes momentum non-physically (a flailing walker could "fly"), so it is set out of reach.
+
 
 class World:
     """One pybullet client holding the ground and one walker; close() releases it."""
@@ -83,6 +86,7 @@ class World:
                 contactDamping=ph.contact_damping_n_s_m,
                 linearDamping=0.0,
                 angularDamping=0.0,
+                maxJointVelocity=MAX_JOINT_VELOCITY_RAD_S,
                 physicsClientId=c,
             )
         pb.changeDynamics(

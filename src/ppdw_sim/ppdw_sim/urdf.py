@@ -90,7 +90,7 @@ def to_urdf(spec: WalkerSpec, robot_name: str | None = None) -> str:
         if kind == "revolute":
             body += (
                 f'    <axis xyz="{_vec(j.axis)}"/>'
-                f'<limit lower="{_f(-math.pi)}" upper="{_f(math.pi)}" effort="1000" velocity="100"/>'
+                f'<limit lower="{_f(-math.pi)}" upper="{_f(math.pi)}" effort="1000" velocity="1000"/>'
                 '<dynamics damping="0" friction="0"/>\n'
             )
         parts.append(f'  <joint name={quoteattr(j.name)} type="{kind}">\n{body}  </joint>\n')
