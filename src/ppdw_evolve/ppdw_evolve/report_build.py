@@ -11,6 +11,8 @@ import logging
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from . import report_data as data
 from . import report_exp2 as exp2
 from . import report_figures as figs
@@ -60,7 +62,7 @@ def _header(run: data.RunData) -> list[str]:
     if data.paper_scale(run.body) is None:
         lines += ["The paper gives no GA scale for this body family.", ""]
     now = code_version()
-    if now != i["code_version"]:
+    if now.removesuffix("-dirty") != str(i["code_version"]).removesuffix("-dirty"):
         lines += [f"**Note:** this report re-simulates walkers (Figs. 5-7, robustness) with code version `{now}`; "
                   f"the run was made with `{i['code_version']}`. If the simulator changed in between, re-simulated "
                   "walkers may not reproduce their stored results (the robustness table flags it).", ""]  # fmt: skip
@@ -128,8 +130,8 @@ def _figs67(run: data.RunData, active_run: data.RunData | None, out: Path) -> li
             continue
         name = f"{label} (seed {w.seed}, {w.actuated_type} actuated, fitness {w.fitness:.2f} m)"
         trajs.append(record_trajectory(w.spec, src.config, name))
-        notes.append(f"- {label}: seed {w.seed} of `{src.info['config_name']}`, "
-                     f"{'completed' if w.walked else w.result.get('terminated')}, fitness {w.fitness:.2f} m.")  # fmt: skip
+        notes.append(f"- {label}: seed {w.seed} of `{src.info['config_name']}` ({src.config.duration_s:g} s "
+                     f"episodes), {w.status}, fitness {w.fitness:.2f} m.")  # fmt: skip
     if not trajs:
         return head + notes + [""]
     figs.fig6_angles(trajs, out / "fig6_angles.png")
@@ -137,36 +139,25 @@ def _figs67(run: data.RunData, active_run: data.RunData | None, out: Path) -> li
     rows = []
     for t in trajs:
         for joint, x in t.angles_rad.items():
-            f, a = spectrum(t.t_s, x)
-            at2 = float(a[abs(f - paper.FIG7_KNEE_PEAK_HZ).argmin()]) if len(f) else None
+            f, a = spectrum(t.t_s, np.degrees(x))
+            at2 = md.fmt(float(a[abs(f - paper.FIG7_KNEE_PEAK_HZ).argmin()])) if len(f) else "-"
             osc = None if not t.cycle_s else 1.0 / t.cycle_s
-            rows.append([t.label.split(" (")[0], joint, md.fmt(dominant_frequency_hz(t.t_s, x)), md.fmt(osc),
-                         md.fmt(None if at2 is None else float(at2) * 57.29578, 2)])  # fmt: skip
-    return (
-        head
-        + notes
-        + [
-            "",
-            md.image("fig6_angles.png", "Fig. 6"),
-            "",
-            md.image("fig7_spectra.png", "Fig. 7"),
-            "",
-            md.table(
-                [
-                    "walker",
-                    "joint",
-                    "dominant frequency (Hz)",
-                    "oscillator frequency 1/T (Hz)",
-                    "DFT amplitude at 2 Hz (deg)",
-                ],
-                rows,
-            ),
-            "",  # fmt: skip
-            "The paper (section 3.3) reads the compliant walker's knee as driven by the other joints' "
-            "oscillators (self-regulation) and its 2 Hz component as impact absorption (self-stabilization).",
-            "",
-        ]
-    )
+            rows.append(
+                [t.label.split(" (")[0], joint, md.fmt(dominant_frequency_hz(t.t_s, x)), md.fmt(osc), at2]
+            )
+    head6 = [
+        "walker",
+        "joint",
+        "dominant frequency (Hz)",
+        "oscillator frequency 1/T (Hz)",
+        "DFT amplitude at 2 Hz (deg)",
+    ]
+    return head + notes + [
+        "", md.image("fig6_angles.png", "Fig. 6"), "", md.image("fig7_spectra.png", "Fig. 7"), "",
+        md.table(head6, rows), "",
+        "The paper (section 3.3) reads the compliant walker's knee as driven by the other joints' "
+        "oscillators (self-regulation) and its 2 Hz component as impact absorption (self-stabilization).", "",
+    ]  # fmt: skip
 
 
 def _table10(run: data.RunData, out: Path) -> list[str]:
