@@ -42,7 +42,7 @@ REPLICATE_DB := results/replicate_exp2.sqlite
 replicate: build
 	$(SETUP) && $(EVOLVE)/evolve --ros-args -p config:=configs/replicate_exp2.yaml -p workers:=2 \
 	  -p db:=$(REPLICATE_DB) $(if $(wildcard $(REPLICATE_DB)),-p resume:=true) && \
-	  $(EVOLVE)/report --db $(REPLICATE_DB) --out reports/replicate_exp2
+	  $(EVOLVE)/report --db $(REPLICATE_DB) --out reports/replicate_exp2 --workers 2
 
 bench: build
 	$(SETUP) && for b in bench/bench_*.py; do $(VPY) $$b || exit 1; done

@@ -5,9 +5,9 @@
 # Scale: 30 seeds x 40 generations x 50 genomes = 60,000 episodes (the paper: 100 x 100 x 100 =
 # 1,000,000), ~30 minutes with 2 local workers on 2 otherwise idle cores.
 # Measured on this machine: a random exp2 genome falls within ~0.3 s of simulated time and costs
-# ~0.026 s of CPU; an episode that lasts the full 6 s ~0.1 s. A 16-seed run of this config took
-# 904 s for 32,000 episodes (35 episodes/s with 2 workers), so 60,000 take ~29 min (longer when
-# other jobs share the cores).
+# ~0.026 s of CPU; an episode that lasts the full 6 s ~0.1 s. With 2 local workers a run goes at
+# ~35-40 episodes/s on idle cores (a 16-seed trial: 32,000 episodes in 904 s); this config's
+# 60,000 episodes took 1,961 s (32.7 min) through the ROS backend (`make replicate`, 2 sim nodes).
 # Why this split: only ~0.7% of random genomes survive the 6 s (14 of 2,000 sampled) and every
 # other one scores -1, so the GA has no gradient until a survivor appears; while all tie at -1 the
 # kept half never changes and only the ~25 mutated copies per generation are new. With 50 genomes a

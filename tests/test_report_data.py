@@ -95,6 +95,8 @@ def test_markdown_and_html():
     html = to_html(md, "T")
     assert "<h1>T</h1>" in html and "<td>1</td>" in html and "<th>a</th>" in html
     assert '<img alt="f" src="f.png"' in html and "<code>code</code>" in html
+    wrapped = to_html("one\ntwo\n\n- *a*: x\n  y\n- b\n", "T")
+    assert "<p>one two</p>" in wrapped and "<li><i>a</i>: x y</li><li>b</li>" in wrapped
 
 
 def test_exploit_flag_and_ranking():

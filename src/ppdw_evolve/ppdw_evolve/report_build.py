@@ -26,7 +26,7 @@ from .report_sim import (
     spectrum,
     write_urdf,
 )
-from .robustness import ROBUST_MIN_KEPT, VARIANT_NAMES, markdown_table, run_robustness
+from .robustness import ROBUST_MIN_KEPT, VARIANT_NAMES, RobustnessReport, markdown_table, run_robustness
 from .store import code_version
 
 log = logging.getLogger(__name__)
@@ -52,7 +52,8 @@ def _status(run: data.RunData) -> str:
             f"{sum(done.values())} of {run.config.ga.seeds * run.config.ga.generations} seed-generations committed")  # fmt: skip
 
 
-def _header(run: data.RunData) -> list[str]:
+def _header(run: data.RunData, reproduced: bool | None) -> list[str]:
+    """Title, run facts, scale table; a code-version note unless the nominal re-runs reproduced the run."""
     i = run.info
     lines = [f"# Report: {i['config_name']}", "",
              f"- database: `{run.path}`", f"- body: `{run.body}`; config description: \"{run.config.description}\"",
@@ -62,7 +63,12 @@ def _header(run: data.RunData) -> list[str]:
     if data.paper_scale(run.body) is None:
         lines += ["The paper gives no GA scale for this body family.", ""]
     now = code_version()
-    if now.removesuffix("-dirty") != str(i["code_version"]).removesuffix("-dirty"):
+    if now.removesuffix("-dirty") == str(i["code_version"]).removesuffix("-dirty"):
+        return lines
+    if reproduced:
+        lines += [f"Re-simulations (Figs. 5-7, robustness) ran with code version `{now}`; every nominal re-run "
+                  "reproduced its stored result, so the simulator is unchanged for these walkers.", ""]  # fmt: skip
+    else:
         lines += [f"**Note:** this report re-simulates walkers (Figs. 5-7, robustness) with code version `{now}`; "
                   f"the run was made with `{i['code_version']}`. If the simulator changed in between, re-simulated "
                   "walkers may not reproduce their stored results (the robustness table flags it).", ""]  # fmt: skip
@@ -207,9 +213,7 @@ def _pictures(run: data.RunData, out: Path, render: bool) -> list[str]:
     return head + lines
 
 
-def _robustness(run: data.RunData, out: Path, workers: int) -> list[str]:
-    bests = [{"seed": w.seed, "loci": w.loci, "result": w.result} for w in run.walkers]
-    rep = run_robustness(run.config, bests, run.info["config_name"], workers=workers)
+def _robustness(run: data.RunData, out: Path, rep: RobustnessReport) -> list[str]:
     lines = ["## Robustness of the best walkers", "",
              "Each seed's best re-evaluated with one change at a time; cells: distance kept (perturbed / nominal "
              "forward distance), with the termination if the perturbed run ended early. Slope runs test the COG "
@@ -247,7 +251,11 @@ def build_report(
         if active.body != "biped_active":
             raise data.ReportError(f"--active-db {active_db} is a `{active.body}` run; it must be an active-only "
                                    "run (body biped_active, e.g. configs/exp1b_active_only.yaml)")  # fmt: skip
-    lines = _header(run)
+    rep = None
+    if opt.robustness:
+        bests = [{"seed": w.seed, "loci": w.loci, "result": w.result} for w in run.walkers]
+        rep = run_robustness(run.config, bests, run.info["config_name"], workers=opt.workers)
+    lines = _header(run, None if rep is None or not rep.rows else all(r.reproduced for r in rep.rows))
     if opt.notes:
         try:
             lines += [Path(opt.notes).read_text().rstrip(), ""]
@@ -255,8 +263,8 @@ def build_report(
             raise data.ReportError(f"cannot read --notes {opt.notes}: {exc}") from None
     lines += _fig4(run, out) + _tables678(run, opt.top) + _figs67(run, active, out)
     lines += _table10(run, out) + _pictures(run, out, opt.render)
-    if opt.robustness:
-        lines += _robustness(run, out, opt.workers)
+    if rep is not None:
+        lines += _robustness(run, out, rep)
     text = "\n".join(lines) + "\n"
     path = out / "report.md"
     path.write_text(text)

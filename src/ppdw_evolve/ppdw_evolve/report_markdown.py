@@ -117,6 +117,7 @@ _INLINE = [
     (re.compile(r"\[([^\]]+)\]\(([^)]+)\)"), r'<a href="\2">\1</a>'),
     (re.compile(r"`([^`]+)`"), r"<code>\1</code>"),
     (re.compile(r"\*\*([^*]+)\*\*"), r"<b>\1</b>"),
+    (re.compile(r"\*([^*\s][^*]*)\*"), r"<i>\1</i>"),
 ]
 
 
@@ -150,12 +151,22 @@ def to_html(markdown: str, title: str) -> str:
         elif line.startswith("- "):
             items = []
             while i < len(lines) and lines[i].startswith("- "):
-                items.append(f"<li>{_inline(lines[i][2:])}</li>")
+                text = lines[i][2:]
                 i += 1
+                while i < len(lines) and lines[i].startswith("  ") and lines[i].strip():
+                    text += " " + lines[i].strip()
+                    i += 1
+                items.append(f"<li>{_inline(text)}</li>")
             body.append("<ul>" + "".join(items) + "</ul>")
             continue
         elif line.strip():
-            body.append(f"<p>{_inline(line)}</p>")
+            para = [line]
+            i += 1
+            while i < len(lines) and lines[i].strip() and not lines[i].startswith(("#", "|", "- ")):
+                para.append(lines[i])
+                i += 1
+            body.append(f"<p>{_inline(' '.join(para))}</p>")
+            continue
         i += 1
     style = "body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}" \
             "td,th{border:1px solid #bbb;padding:2px 6px;font-size:90%}"  # fmt: skip
