@@ -145,6 +145,9 @@ class EvolveJob:
         started = time.perf_counter()
         try:
             self.evaluator = self._make_evaluator()
+            warm_up = getattr(self.evaluator, "warm_up", None)
+            if warm_up is not None:  # start worker processes before the first timed generation
+                warm_up()
             if self.s.record:
                 from .run_recorder import RunRecorder
 
