@@ -111,9 +111,11 @@ class SimNode(Node):
 
     def _run(self, config: ExperimentConfig, loci: list[float], spec, episode: int) -> None:
         try:
-            self._description_pub.publish(String(data=to_urdf(spec)))
             names = [j.name for j in spec.movable_joints]
             rate = float(self.get_parameter("joint_state_rate").value)
+            # With joint states off (the evolve node's fast mode) and nobody listening, skip the URDF.
+            if rate > 0 or self._description_pub.get_subscription_count() > 0:
+                self._description_pub.publish(String(data=to_urdf(spec)))
             realtime = bool(self.get_parameter("realtime").value)
             dt = config.physics.timestep_s
             every = max(1, int(round(1.0 / (rate * dt)))) if rate > 0 else 1
