@@ -231,7 +231,7 @@ def test_gait_player_stream_reaches_the_device_through_the_calibration(rigs, tmp
         "max_us": 1900.0,
         "safe_rad": "off",
     }
-    rig = rigs({"waist": waist}, timeout_s=0.3)
+    rig = rigs({"waist": waist}, timeout_s=1.0)  # above VM stalls (up to ~0.3 s seen), below the test waits
     player = rig.start(
         "gait_player",
         ros_args(
@@ -467,7 +467,7 @@ def test_genome_file_streams_through_the_shipped_maestro_config(rigs, tmp_path):
         "ros__parameters"
     ]
     cal = shipped["torso"]
-    rig = rigs({"torso": cal}, timeout_s=0.3, readback=shipped["readback"])
+    rig = rigs({"torso": cal}, timeout_s=1.0, readback=shipped["readback"])
     player = rig.start("gait_player", ros_args(genome=str(genome), duration_s=1.0, ramp_s=0.0))
     assert (
         wait_for(lambda: player.popen.poll() is not None, "gait_player", procs=rig.all)
