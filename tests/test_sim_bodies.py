@@ -20,6 +20,7 @@ from ppdw_sim.episode import Episode
 from ppdw_sim.families import decode
 from ppdw_sim.physics import World
 from ppdw_sim.urdf import to_urdf
+from sim_fixtures import named_loci
 
 from ppdw_sim import genome as G
 
@@ -53,20 +54,6 @@ def config(body: str, **overrides):
         section, _, name = key.rpartition("__")
         (d[section] if section else d)[name] = value
     return config_from_dict(d)
-
-
-def named_loci(body, exact=None, suffix=None, default=0.0):
-    names = [g.name for g in G.gene_table(body)]
-    exact = dict(exact or {})
-    assert not set(exact) - set(names), sorted(set(exact) - set(names))
-    out = []
-    for name in names:
-        value = default
-        for suf, v in (suffix or {}).items():
-            if name.endswith("." + suf):
-                value = v
-        out.append(exact.get(name, value))
-    return out
 
 
 def rand(body, seed):

@@ -14,23 +14,10 @@ from conftest import REPO, executable
 from ppdw_sim.config import load_config
 from ppdw_sim.evaluate import evaluate_loci
 from ppdw_sim.genome import genome_length
+from sim_fixtures import PPDW_QUAD_WALKER, RESULT_KEYS
 
 pytestmark = pytest.mark.timeout(120)
 
-RESULT_KEYS = {
-    "fitness",
-    "distance_m",
-    "energy_paper_j",
-    "efficiency_paper_j_per_m",
-    "mechanical_energy_j",
-    "cost_of_transport",
-    "walking_cycle_s",
-    "angular_velocity_rad_s",
-    "actuated_joints",
-    "terminated",
-    "sim_time_s",
-}
-PPDW_QUAD_WALKER = [0.68, -0.48, -0.79, -0.41, -0.17, 0.63, -0.1, -0.82, -0.33, 0.2]  # walks all 10 s
 PPDW_BIPED_WALKER = [0.18, -0.16, -0.29, 0.86, -0.24, -0.45, 0.76, -0.88, -0.12, -0.38]
 ACTIVE_GENOME = [
     float(x)

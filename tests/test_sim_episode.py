@@ -18,15 +18,13 @@ from ppdw_sim.episode import Episode
 from ppdw_sim.evaluate import evaluate_loci
 from ppdw_sim.families import decode
 from ppdw_sim.physics import World
+from sim_fixtures import PPDW_QUAD_WALKER, RESULT_KEYS, named_loci
 
 from ppdw_sim import genome as G
 
 pytestmark = pytest.mark.timeout(120)
 
 REPO = Path(__file__).resolve().parents[1]
-# Hand-picked genomes that walk forward for the whole episode (found by a random search).
-PPDW_BIPED_WALKER = [0.15, -0.7, 0.72, 0.34, 0.79, 0.6, 0.41, -0.54, 0.62, -0.9]  # 10 s, ~+1.03 m
-PPDW_QUAD_WALKER = [0.68, -0.48, -0.79, -0.41, -0.17, 0.63, -0.1, -0.82, -0.33, 0.2]  # 10 s, ~+0.22 m
 ACTIVE_GENOME = [
     float(x)
     for x in (
@@ -34,19 +32,6 @@ ACTIVE_GENOME = [
         "0.09 0.12 0.87 -0.45 0.63 0.34 -1.0 -0.21 0.72 0.11 -0.94 0.53 0.46 0.7 -0.65 -0.83 0.73 -0.96"
     ).split()
 ]  # biped_active, falls after ~6 s
-RESULT_KEYS = {
-    "fitness",
-    "distance_m",
-    "energy_paper_j",
-    "efficiency_paper_j_per_m",
-    "mechanical_energy_j",
-    "cost_of_transport",
-    "walking_cycle_s",
-    "angular_velocity_rad_s",
-    "actuated_joints",
-    "terminated",
-    "sim_time_s",
-}
 
 
 def cfg(name: str, **top):
@@ -55,20 +40,6 @@ def cfg(name: str, **top):
         section, _, field = key.rpartition("__")
         (d[section] if section else d)[field] = value
     return config_from_dict(d)
-
-
-def named_loci(body, exact=None, suffix=None, default=0.0):
-    names = [g.name for g in G.gene_table(body)]
-    exact = dict(exact or {})
-    assert not set(exact) - set(names), sorted(set(exact) - set(names))
-    out = []
-    for name in names:
-        value = default
-        for suf, v in (suffix or {}).items():
-            if name.endswith("." + suf):
-                value = v
-        out.append(exact.get(name, value))
-    return out
 
 
 LIMP_BIPED = named_loci("biped", suffix={"actuated": -1.0, "elasticity": -1.0, "viscosity": -1.0})
