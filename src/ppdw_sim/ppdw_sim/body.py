@@ -167,8 +167,9 @@ class WalkerSpec:
         """Reduced inertia (kg m^2) of the two bodies a joint separates, about its axis.
 
         I1 I2 / (I1 + I2) with I1 the child subtree and I2 the rest, both about the joint axis:
-        the inertia a free-floating two-body system shows to the joint. The stable-PD compliant
-        joint needs it; it is a lower bound, which errs on the side of more numerical damping.
+        the inertia a free-floating two-body system shows to the joint (used to predict an
+        oscillator's torque, tau = I theta''). The simulation itself does not need it: the physics
+        engine works with the full mass matrix.
         """
         point, axis = np.array(joint.point_m), np.array(joint.axis)
         child = set(self.subtree(joint.child))

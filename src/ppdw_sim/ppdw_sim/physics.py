@@ -8,7 +8,6 @@ time step 0.01 s, as configured.
 
 from __future__ import annotations
 
-import math
 import os
 import tempfile
 
@@ -160,13 +159,3 @@ class World:
             except pb.error:
                 pass
         self.client = -1
-
-
-def is_finite(*arrays: np.ndarray) -> bool:
-    """True when every value is finite."""
-    return all(bool(np.all(np.isfinite(a))) for a in arrays)
-
-
-def angle_wrap(a: float) -> float:
-    """Wrap an angle to (-pi, pi]."""
-    return math.atan2(math.sin(a), math.cos(a))
