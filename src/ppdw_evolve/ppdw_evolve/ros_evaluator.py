@@ -215,20 +215,15 @@ class RosEvaluator(Evaluator):
             except json.JSONDecodeError:
                 log.warning("sim %s: unparsable result ignored", w.fqn)
                 return
-            index = w.busy_with
             if "error" in record:
-                self._error = f"sim {w.fqn} failed on genome {index}: {record['error']}"
-            elif index is not None and record.get("loci") == self._loci[index]:
-                if index not in self._results:
-                    self._results[index] = {k: v for k, v in record.items() if k not in RECORD_ONLY_KEYS}
-                w.busy_with = None
-            else:  # a late answer to a genome already re-queued elsewhere
-                match = [i for i, loci in enumerate(self._loci) if loci == record.get("loci")]
-                for i in match:
-                    self._results.setdefault(
-                        i, {k: v for k, v in record.items() if k not in RECORD_ONLY_KEYS}
-                    )
-                w.busy_with = None if w.busy_with is None or w.busy_with in self._results else w.busy_with
+                self._error = f"sim {w.fqn} failed on genome {w.busy_with}: {record['error']}"
+            else:  # the answer for its genome, or a late one for a genome re-queued elsewhere
+                result = {k: v for k, v in record.items() if k not in RECORD_ONLY_KEYS}
+                for i, loci in enumerate(self._loci):
+                    if loci == record.get("loci"):  # also fills identical genomes (results are deterministic)
+                        self._results.setdefault(i, dict(result))
+                if w.busy_with is not None and w.busy_with in self._results:
+                    w.busy_with = None
             self._cv.notify_all()
 
     def _check_health(self) -> None:
