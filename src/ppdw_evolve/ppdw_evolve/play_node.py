@@ -20,7 +20,6 @@ from typing import Any
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
@@ -28,6 +27,7 @@ from rclpy.task import Future
 
 from ppdw_evolve.mcap_reader import RawMessage, iter_raw_messages, part_paths, scan
 from ppdw_evolve.mcap_schema import parse_offered_qos_profiles
+from ppdw_evolve.node_main import run_node
 from ppdw_evolve.record_node import import_message_type, is_number
 
 _LOG = logging.getLogger("ppdw_play")
@@ -222,31 +222,14 @@ def main(args: list[str] | None = None) -> None:
     except FileNotFoundError as exc:
         _LOG.error("%s", exc)
         sys.exit(2)
-    rclpy.init(args=argv)
-    node: PlayNode | None = None
-    code = 0
-    try:
-        node = PlayNode(str(Path(parsed.path)))
-        rclpy.spin_until_future_complete(node, node.done)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (
-        OSError,
-        ValueError,
-        rclpy.exceptions.InvalidParameterValueException,
-        rclpy.exceptions.InvalidParameterTypeException,
-    ) as exc:
-        _LOG.error("%s", exc)
-        code = 2
-    except Exception:
-        if rclpy.ok():
-            raise
-        # a signal shut the context down while starting: a normal stop
-    finally:
-        if node is not None:
-            node.stop()
-            node.destroy_node()
-        rclpy.try_shutdown()
+    code = run_node(
+        lambda: PlayNode(str(Path(parsed.path))),
+        lambda node: rclpy.spin_until_future_complete(node, node.done),
+        lambda node: node.stop(),
+        (OSError, ValueError),
+        _LOG,
+        args=argv,
+    )
     sys.exit(code)
 
 

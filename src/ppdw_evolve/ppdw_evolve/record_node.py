@@ -18,7 +18,6 @@ from typing import Any
 
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -26,6 +25,7 @@ from rclpy.topic_endpoint_info import TopicEndpointInfo
 from rclpy.validate_full_topic_name import validate_full_topic_name
 
 from ppdw_evolve.mcap_schema import QosOffer
+from ppdw_evolve.node_main import run_node
 from ppdw_evolve.recorder import COMPRESSIONS, Recorder, part_path
 
 
@@ -260,32 +260,14 @@ class RecordNode(Node):
 def main(args: list[str] | None = None) -> None:
     """Entry point: spin until Ctrl-C / SIGTERM, then finish the file."""
     logging.basicConfig(level=logging.INFO, format="[%(levelname)s] [%(name)s]: %(message)s")
-    rclpy.init(args=args)
-    node: RecordNode | None = None
-    code = 0
-    try:
-        node = RecordNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (
-        OSError,
-        ValueError,
-        LookupError,
-        rclpy.exceptions.InvalidParameterValueException,
-        rclpy.exceptions.InvalidParameterTypeException,
-    ) as exc:
-        logging.getLogger("ppdw_record").error("%s", exc)
-        code = 2
-    except Exception:
-        if rclpy.ok():
-            raise
-        # a signal shut the context down while starting or inside a callback: a normal stop
-    finally:
-        if node is not None:
-            node.close()
-            node.destroy_node()
-        rclpy.try_shutdown()
+    code = run_node(
+        RecordNode,
+        rclpy.spin,
+        lambda node: node.close(),
+        (OSError, ValueError, LookupError),
+        logging.getLogger("ppdw_record"),
+        args=args,
+    )
     sys.exit(code)
 
 
