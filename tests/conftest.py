@@ -2,6 +2,11 @@
 
 The network rule: DDS must stay on loopback. The run fails at once without
 ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST.
+
+Layout: the tests mirror the packages (`sim/`, `evolve/`, `servo/`). This conftest and
+`sim_fixtures.py` (shared result keys, genomes, loci helpers) stay here at the top, and this
+folder is on `sys.path`, so every subfolder imports them as `conftest` and `sim_fixtures`.
+Test file basenames must stay unique across subfolders (the folders hold no `__init__.py`).
 """
 
 from __future__ import annotations
@@ -25,6 +30,8 @@ if os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE") != "LOCALHOST":
 # Keep concurrent test sessions on one machine out of each other's graphs.
 os.environ.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
 
+# Shared helpers (`conftest`, `sim_fixtures`) importable from every test subfolder.
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 for pkg in ("ppdw_sim", "ppdw_evolve", "ppdw_servo_bridge"):
     sys.path.insert(0, str(REPO / "src" / pkg))
 

@@ -24,7 +24,7 @@ from ppdw_sim import genome as G
 
 pytestmark = pytest.mark.timeout(120)
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 ACTIVE_GENOME = [
     float(x)
     for x in (

@@ -15,7 +15,7 @@ from ppdw_sim.families import decode
 
 from ppdw_evolve import report_cli
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 FIGURES = ("fig4_fitness.png", "fig6_angles.png", "fig7_spectra.png", "fig12_energy_distance.png",
            "best_walker_filmstrip.png", "robustness.png")  # fmt: skip
 

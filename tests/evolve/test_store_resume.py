@@ -124,7 +124,7 @@ def last_committed(path: Path) -> int:
 def test_kill_9_then_resume_equals_uninterrupted(tmp_path):
     config = FakeConfig().with_ga(population=10, generations=30)
     path = tmp_path / "killed.sqlite"
-    src = str(HERE.parent / "src" / "ppdw_evolve")
+    src = str(HERE.parents[1] / "src" / "ppdw_evolve")
     proc = subprocess.Popen([sys.executable, "-c", KILL_SCRIPT, str(path), str(HERE), src])
     deadline = time.monotonic() + 60.0
     while last_committed(path) < 3:

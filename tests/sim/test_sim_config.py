@@ -12,7 +12,7 @@ from ppdw_sim.genome import GENE_TABLES
 
 pytestmark = pytest.mark.timeout(120)
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 EXPERIMENT_FILES = sorted(
     p for p in (REPO / "configs").glob("*.yaml") if "body" in (yaml.safe_load(p.read_text()) or {})
 )

@@ -26,7 +26,7 @@ from ppdw_sim import genome as G
 
 pytestmark = pytest.mark.timeout(120)
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 CONFIGS = {
     "biped": "exp1_biped",
     "biped_single_actuator": "exp2_single_actuator",

@@ -15,7 +15,7 @@ from ppdw_sim.evaluate import evaluate_loci
 
 from ppdw_evolve import robustness_cli
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
