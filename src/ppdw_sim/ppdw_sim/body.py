@@ -163,6 +163,28 @@ class WalkerSpec:
                 out.extend(self.subtree(j.child))
         return list(dict.fromkeys(out))
 
+    def parent_of(self, link_name: str) -> str | None:
+        """The parent link of a link (None for the root)."""
+        for j in self.joints:
+            if j.child == link_name:
+                return j.parent
+        return None
+
+    @property
+    def trunk_links(self) -> tuple[str, ...]:
+        """Links that are not part of a leg: torso, hip, pelvis (what a crawler drags on the ground).
+
+        A leg is a foot and its ancestors up to, not including, the first one that carries more
+        than one foot.
+        """
+        legs: set[str] = set()
+        for foot in self.feet:
+            link: str | None = foot
+            while link is not None and sum(f in self.subtree(link) for f in self.feet) == 1:
+                legs.add(link)
+                link = self.parent_of(link)
+        return tuple(lk.name for lk in self.links if lk.name not in legs)
+
     def effective_inertia(self, joint: JointSpec) -> float:
         """Reduced inertia (kg m^2) of the two bodies a joint separates, about its axis.
 

@@ -42,9 +42,17 @@ class TerminationConfig:
     """Section 2.2(ii): fall and stuck terminations, both giving fitness -1.0."""
 
     fall_height_ratio: float = 0.9  # fell when COG height < ratio * initial COG height
+    crawl_contact: bool = False  # "crawled" when a trunk link (torso/hip, not a leg) touches ground
     stuck_distance_m: float = 0.005  # stuck when no foot moves more than this ...
     stuck_window_s: float = 1.0  # ... within one such window (consecutive, non-overlapping)
     fitness_on_termination: float = -1.0
+
+
+@dataclass(frozen=True)
+class EnergyConfig:
+    """Section 2.6 / Table 6: the paper computes its efficiency "with average torque 25 Nm"."""
+
+    paper_average_torque_nm: float = 25.0  # tau in equations 2-3 for energy_paper_25nm_j
 
 
 @dataclass(frozen=True)
@@ -68,6 +76,7 @@ class ExperimentConfig:
     total_mass_kg: float = 20.0
     physics: PhysicsConfig = field(default_factory=PhysicsConfig)
     termination: TerminationConfig = field(default_factory=TerminationConfig)
+    energy: EnergyConfig = field(default_factory=EnergyConfig)
     ga: GAConfig = field(default_factory=GAConfig)
     description: str = ""
     source_path: str = ""
@@ -152,6 +161,7 @@ def _check_ranges(c: ExperimentConfig) -> None:
     )
     need(t.stuck_distance_m >= 0.0, "termination.stuck_distance_m must be >= 0")
     need(t.stuck_window_s > 0.0, "termination.stuck_window_s must be > 0")
+    need(c.energy.paper_average_torque_nm > 0.0, "energy.paper_average_torque_nm must be > 0")
     g = c.ga
     need(g.seeds >= 1, f"ga.seeds: {g.seeds} must be >= 1")
     need(g.generations >= 1, f"ga.generations: {g.generations} must be >= 1")

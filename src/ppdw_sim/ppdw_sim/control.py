@@ -3,9 +3,8 @@
 An oscillator is angle-controlled: its target angle is ``amplitude * sin(2 pi t / cycle_s + phase)``.
 Contralateral oscillators are in anti-phase (phase pi on the right side) and every oscillator of a
 walker shares one cycle. A compliant joint is a spring-damper about angle 0 with ``elasticity``
-(N m/rad; the paper writes N/m) and ``viscosity`` (N m s/rad; the paper writes Ns/m), applied as
-a torque-limited velocity motor (:meth:`Compliance.motor_command`) so it stays stable from 1e-2
-to 1e4 at dt = 0.01 s and still carries static loads.
+(N m/rad; the paper writes N/m) and ``viscosity`` (N m s/rad; the paper writes Ns/m); how the
+physics engine integrates it lives in :mod:`ppdw_sim.joint_model`.
 
 This module is the one source of truth for the gait: the simulator and the servo gait player both
 call :meth:`Gait.targets_rad`.
@@ -46,35 +45,8 @@ class Compliance:
         """The spring-damper torque -elasticity * angle - viscosity * velocity (N m)."""
         return -self.elasticity * angle_rad - self.viscosity * velocity_rad_s
 
-    def motor_command(self, angle_rad: float, velocity_rad_s: float, dt_s: float) -> tuple[float, float]:
-        """(target velocity rad/s, torque limit N m) for a velocity motor solved by the physics engine.
-
-        The spring-damper torque F = -k q - c dq is applied through the constraint solver, which
-        knows every other force on the body (gravity, contacts, other joints), so loads are met
-        exactly up to |F| and a stiff joint holds its static deflection q = load / k. The motor
-        drives toward a target it may not pass within one step, which keeps it stable at any k, c:
-        when F opposes the motion the target is 0 (F may stop the joint, never reverse it within
-        a step); otherwise the target is -q / dt (F may bring the joint back to 0, never past it).
-        """
-        force = self.force_nm(angle_rad, velocity_rad_s)
-        target = 0.0 if force * velocity_rad_s < 0.0 else -angle_rad / dt_s
-        return target, abs(force)
-
 
 JointController = Oscillator | Compliance
-
-
-def compliant_motor_commands(
-    joints: list[Compliance], angle_rad: list[float], velocity_rad_s: list[float], dt_s: float
-) -> tuple[list[float], list[float]]:
-    """Target velocities (rad/s) and torque limits (N m) of several compliant joints
-    (:meth:`Compliance.motor_command` for each)."""
-    targets, limits = [], []
-    for joint, q, dq in zip(joints, angle_rad, velocity_rad_s, strict=True):
-        target, limit = joint.motor_command(q, dq, dt_s)
-        targets.append(target)
-        limits.append(limit)
-    return targets, limits
 
 
 @dataclass(frozen=True)

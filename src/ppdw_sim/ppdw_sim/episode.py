@@ -2,8 +2,9 @@
 
 Per step (dt = physics.timestep_s, time t = k dt):
 1. read joint angles q and velocities dq;
-2. compliant joints get their spring-damper torque through a torque-limited velocity motor
-   (control.Compliance.motor_command: solved with every other force, stable for any k, c);
+2. compliant joints get their spring-damper F = -k q - c dq from joint_model.CompliantJoints (an
+   explicit spring torque where the step resolves it, an implicit stiff form where it does not, and
+   the damper as a brake solved with every other force; effective inertias from the mass matrix);
    oscillators get angle control toward Gait.targets_rad(t + dt) through pybullet's constraint
    motor, limited to physics.oscillator_torque_limit_nm;
 3. step; read the motor torque tau actually applied and the new velocities.
@@ -14,11 +15,15 @@ Energy (over the N actuated joints only; compliant joints are passive):
   walking cycle (the shared oscillator cycle); the integral over one cycle is the episode integral
   divided by the number of cycles in the episode, n = sim_time_s / T;
 - efficiency_paper_j_per_m (equation 3): energy_paper_j / Dis, Dis = distance per cycle = distance_m / n;
+- energy_paper_25nm_j / efficiency_paper_25nm_j_per_m: equations 2 and 3 with the measured joint
+  speeds and tau = energy.paper_average_torque_nm (25 N m: "calculated with average torque 25 Nm",
+  Table 6), i.e. 2 pi tau (sum_i integral |dq_i| dt per cycle) T, and that divided by Dis;
 - cost_of_transport = mechanical_energy_j / (m g distance_m).
 Ratios with distance <= 0 (or without oscillators) are null.
 
 Terminations (fitness -1.0): "fell" when the COG height drops below fall_height_ratio times its
-initial height; "stuck" when, within a window of stuck_window_s (consecutive windows from t = 0),
+initial height; "crawled" (only with termination.crawl_contact) when a trunk link (torso, hip,
+pelvis: WalkerSpec.trunk_links, not part of a leg) touches the ground; "stuck" when, within a window of stuck_window_s (consecutive windows from t = 0),
 no foot moves farther than stuck_distance_m from where it was at the window's start; "unstable"
 when any state becomes non-finite. Otherwise fitness = distance_m = forward (x) displacement of the
 COG over duration_s.
@@ -35,7 +40,8 @@ import pybullet as pb
 
 from ppdw_sim.body import WalkerSpec
 from ppdw_sim.config import ExperimentConfig
-from ppdw_sim.control import Compliance, Oscillator, compliant_motor_commands
+from ppdw_sim.control import Compliance, Oscillator
+from ppdw_sim.joint_model import CompliantJoints
 from ppdw_sim.physics import World
 
 FrameCallback = Callable[[float, "World", np.ndarray, np.ndarray, np.ndarray], None]
@@ -49,6 +55,8 @@ class EpisodeResult:
     distance_m: float
     energy_paper_j: float | None
     efficiency_paper_j_per_m: float | None
+    energy_paper_25nm_j: float | None
+    efficiency_paper_25nm_j_per_m: float | None
     mechanical_energy_j: float
     cost_of_transport: float | None
     walking_cycle_s: float | None
@@ -117,19 +125,24 @@ class Episode:
         if on_frame:
             on_frame(0.0, world, q0, dq0, tau0)
         q, dq = q0.tolist(), dq0.tolist()
+        compliant = CompliantJoints(compliances, world.effective_inertias(comp_idx), dt) if comp_idx else None
+        motor_tau = [0.0] * len(comp_idx)
         work_abs = 0.0
-        speed_sum = 0.0
+        travel = 0.0  # sum over oscillators of integral |dq| dt (rad)
+        crawl = term.crawl_contact
+        plane, get_contacts = world.plane, pb.getContactPoints
+        trunk_links = {world.link_index[name] for name in self.spec.trunk_links}
         terminated: str | None = None
-        n_osc = max(1, len(osc_pos))
         get_states, set_motors = pb.getJointStates, pb.setJointMotorControlArray
         get_links, get_base = pb.getLinkStates, pb.getBasePositionAndOrientation
         k = 0
         for k in range(1, steps + 1):
             t_next = k * dt
             if comp_idx:
-                targets, limits = compliant_motor_commands(
-                    compliances, [q[p] for p in comp_pos], [dq[p] for p in comp_pos], dt
+                torques, targets, limits = compliant.commands(
+                    [q[p] for p in comp_pos], [dq[p] for p in comp_pos], motor_tau
                 )
+                set_motors(body, comp_idx, pb.TORQUE_CONTROL, forces=torques, physicsClientId=c)
                 set_motors(body, comp_idx, pb.VELOCITY_CONTROL, targetVelocities=targets, forces=limits,
                            physicsClientId=c)  # fmt: skip
             if osc_idx:
@@ -144,9 +157,10 @@ class Episode:
             for p in osc_pos:
                 s = states[p]
                 work_abs += abs(s[3] * s[1]) * dt
-                speed_sum += abs(s[1]) * dt / n_osc
+                travel += abs(s[1]) * dt
             q = [s[0] for s in states]
             dq = [s[1] for s in states]
+            motor_tau = [states[p][3] for p in comp_pos]
             positions = [get_base(body, physicsClientId=c)[0]]
             positions += [s[0] for s in get_links(body, link_ids, physicsClientId=c)]
             com_z = sum(m * p[2] for m, p in zip(masses, positions, strict=True))
@@ -157,6 +171,9 @@ class Episode:
                 on_frame(t_next, world, np.array(q), np.array(dq), np.array([s[3] for s in states]))
             if com_z < fall_z:
                 terminated = "fell"
+                break
+            if crawl and any(pt[3] in trunk_links for pt in get_contacts(body, plane, physicsClientId=c)):
+                terminated = "crawled"
                 break
             for f, ref in zip(feet, foot_ref, strict=True):
                 p = positions[f]
@@ -170,28 +187,32 @@ class Episode:
                 foot_ref, foot_max2 = [positions[f] for f in feet], 0.0
         com = np.array(masses) @ np.array(positions, dtype=float)
         sim_time = k * dt
-        return self._result(com0, com, sim_time, work_abs, speed_sum, cycle, terminated)
+        return self._result(com0, com, sim_time, work_abs, travel, len(osc_pos), cycle, terminated)
 
-    def _result(self, com0, com, sim_time, work_abs, speed_sum, cycle, terminated) -> EpisodeResult:
+    def _result(self, com0, com, sim_time, work_abs, travel, n_osc, cycle, terminated) -> EpisodeResult:
         cfg = self.config
         finite = terminated != "unstable"
         distance = float(com[0] - com0[0]) if finite else float("nan")
         fitness = cfg.termination.fitness_on_termination if terminated else distance
         mech = work_abs if finite else float("nan")
-        energy_paper = eff = cot = None
+        energy_paper = eff = energy_25 = eff_25 = cot = None
         if cycle is not None and finite and sim_time > 0:
             n_cycles = sim_time / cycle
             energy_paper = 2.0 * math.pi * work_abs / n_cycles * cycle
+            energy_25 = 2.0 * math.pi * cfg.energy.paper_average_torque_nm * travel / n_cycles * cycle
             per_cycle = distance / n_cycles
             eff = energy_paper / per_cycle if per_cycle > 0 else None
+            eff_25 = energy_25 / per_cycle if per_cycle > 0 else None
         if finite and distance > 0:
             cot = mech / (self.spec.total_mass_kg * cfg.physics.gravity_m_s2 * distance)
-        ang = speed_sum / sim_time if (cycle is not None and finite and sim_time > 0) else None
+        ang = travel / max(1, n_osc) / sim_time if (cycle is not None and finite and sim_time > 0) else None
         return EpisodeResult(
             fitness=float(fitness),
             distance_m=distance,
             energy_paper_j=energy_paper,
             efficiency_paper_j_per_m=eff,
+            energy_paper_25nm_j=energy_25,
+            efficiency_paper_25nm_j_per_m=eff_25,
             mechanical_energy_j=mech,
             cost_of_transport=cot,
             walking_cycle_s=cycle,

@@ -22,6 +22,32 @@ MAX_JOINT_VELOCITY_RAD_S = 1000.0  # pybullet clamps joint speed (default 100); 
 # changes momentum non-physically (a flailing walker could "fly"), so it is set out of reach.
 
 
+def effective_inertias(client: int, body: int, indices: list[int]) -> list[float]:
+    """1 / (M^-1)_jj (kg m^2) for the given joint indices of a multibody in its current pose."""
+    n = pb.getNumJoints(body, physicsClientId=client)
+    dofs = [i for i in range(n) if pb.getJointInfo(body, i, physicsClientId=client)[2] != pb.JOINT_FIXED]
+    q = [s[0] for s in pb.getJointStates(body, dofs, physicsClientId=client)] if dofs else []
+    mass = np.array(pb.calculateMassMatrix(body, q, physicsClientId=client), dtype=float)
+    inverse = np.linalg.inv(mass)
+    offset = mass.shape[0] - len(dofs)  # 6 base rows for a floating base, 0 for a fixed one
+    return [float(1.0 / inverse[offset + dofs.index(i), offset + dofs.index(i)]) for i in indices]
+
+
+def apply_compliant(
+    client: int,
+    body: int,
+    indices: list[int],
+    torques: list[float],
+    targets: list[float],
+    limits: list[float],
+) -> None:
+    """Send one step's compliant-joint commands (joint_model.CompliantJoints.commands) to pybullet."""
+    pb.setJointMotorControlArray(body, indices, pb.TORQUE_CONTROL, forces=torques, physicsClientId=client)
+    pb.setJointMotorControlArray(
+        body, indices, pb.VELOCITY_CONTROL, targetVelocities=targets, forces=limits, physicsClientId=client
+    )
+
+
 class World:
     """One pybullet client holding the ground and one walker; close() releases it."""
 
@@ -131,6 +157,14 @@ class World:
         for name, s in zip(names, states, strict=True):
             out[name] = (tuple(s[4]), tuple(s[5]))
         return out
+
+    def effective_inertias(self, indices: list[int]) -> list[float]:
+        """Effective inertia (kg m^2) of each given joint in the current pose: 1 / (M^-1)_jj.
+
+        M is the whole walker's mass matrix (floating base included), so this is the inertia the
+        joint's own torque accelerates with every other joint free: the smallest it can show.
+        """
+        return effective_inertias(self.client, self.body, indices)
 
     def com(self) -> np.ndarray:
         """Whole-body centre of gravity (m)."""

@@ -1,0 +1,120 @@
+"""One compliant joint on its own: the validation rig behind ``joint_response``.
+
+A single link hangs on a hinge (axis y) from a fixed base, its moment of inertia about the hinge
+is ``inertia_kg_m2``; no gravity, no contact, an optional constant load torque about the hinge.
+The joint runs through exactly the walkers' code path: :class:`ppdw_sim.joint_model.CompliantJoints`
+with the inertia pybullet's mass matrix reports, :func:`ppdw_sim.physics.apply_compliant`, and the
+same solver settings as an episode.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+
+import pybullet as pb
+
+from ppdw_sim.config import PhysicsConfig
+from ppdw_sim.control import Compliance
+from ppdw_sim.joint_model import CompliantJoints
+from ppdw_sim.physics import MAX_JOINT_VELOCITY_RAD_S, apply_compliant, effective_inertias
+
+_URDF = """<?xml version="1.0"?>
+<robot name="joint_response">
+  <link name="base"><inertial><mass value="0"/><inertia ixx="0" iyy="0" izz="0" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="arm">
+    <inertial><origin xyz="0 0 0"/><mass value="1.0"/>
+      <inertia ixx="{i!r}" iyy="{i!r}" izz="{i!r}" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <joint name="hinge" type="continuous">
+    <parent link="base"/><child link="arm"/><axis xyz="0 1 0"/>
+  </joint>
+</robot>
+"""
+
+
+@dataclass(frozen=True)
+class JointResponse:
+    """Samples of one run, one per step (t = 0 first)."""
+
+    t_s: list[float]
+    angle_rad: list[float]
+    velocity_rad_s: list[float]
+    regime: str  # resolved / viscous / stiff (joint_model.JointRegime.label)
+    inertia_kg_m2: float  # the effective inertia the joint model used (from the mass matrix)
+
+    def to_dict(self) -> dict:
+        """JSON-ready dict."""
+        return dict(self.__dict__)
+
+
+def _check(name: str, value: float, low: float, high: float | None = None, open_low: bool = True) -> None:
+    ok = math.isfinite(value) and (value > low if open_low else value >= low)
+    if high is not None:
+        ok = ok and value <= high
+    if not ok:
+        bound = f"{'>' if open_low else '>='} {low}" + (f" and <= {high}" if high is not None else "")
+        raise ValueError(f"{name} must be a finite number {bound}, got {value}")
+
+
+def simulate_joint(
+    elasticity: float,
+    viscosity: float,
+    inertia_kg_m2: float,
+    angle0_rad: float,
+    duration_s: float,
+    load_nm: float = 0.0,
+    timestep_s: float = 0.01,
+    physics: PhysicsConfig | None = None,
+) -> JointResponse:
+    """Release the joint at angle0_rad (at rest) and record it for duration_s; ValueError on bad input."""
+    _check("elasticity", elasticity, 0.0, open_low=False)
+    _check("viscosity", viscosity, 0.0, open_low=False)
+    _check("inertia", inertia_kg_m2, 0.0, 1e6)
+    _check("angle0", angle0_rad, -math.pi, math.pi, open_low=False)
+    _check("duration", duration_s, 0.0, 600.0)
+    _check("timestep", timestep_s, 0.0, 0.05)
+    _check("load", load_nm, -1e6, 1e6, open_low=False)
+    solver = (physics or PhysicsConfig()).solver_iterations
+    client = pb.connect(pb.DIRECT)
+    try:
+        pb.setGravity(0.0, 0.0, 0.0, physicsClientId=client)
+        pb.setPhysicsEngineParameter(
+            fixedTimeStep=timestep_s, numSolverIterations=solver, numSubSteps=0,
+            deterministicOverlappingPairs=1, physicsClientId=client,
+        )  # fmt: skip
+        fd, path = tempfile.mkstemp(suffix=".urdf", prefix="ppdw_joint_")
+        try:
+            with os.fdopen(fd, "w") as fh:
+                fh.write(_URDF.format(i=float(inertia_kg_m2)))
+            body = pb.loadURDF(
+                path, useFixedBase=True, flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client
+            )
+        finally:
+            os.unlink(path)
+        pb.changeDynamics(
+            body, 0, linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,
+            maxJointVelocity=MAX_JOINT_VELOCITY_RAD_S, physicsClientId=client,
+        )  # fmt: skip
+        pb.setJointMotorControl2(body, 0, pb.VELOCITY_CONTROL, force=0.0, physicsClientId=client)
+        pb.resetJointState(body, 0, angle0_rad, 0.0, physicsClientId=client)
+        inertia = effective_inertias(client, body, [0])
+        joints = CompliantJoints([Compliance(elasticity, viscosity)], inertia, timestep_s)
+        steps = int(round(duration_s / timestep_s))
+        t, qs, vs = [0.0], [float(angle0_rad)], [0.0]
+        q, v, tm = float(angle0_rad), 0.0, 0.0
+        for n in range(1, steps + 1):
+            torques, targets, limits = joints.commands([q], [v], [tm])
+            apply_compliant(client, body, [0], torques, targets, limits)
+            if load_nm:
+                pb.applyExternalTorque(body, 0, [0.0, load_nm, 0.0], pb.WORLD_FRAME, physicsClientId=client)
+            pb.stepSimulation(physicsClientId=client)
+            q, v, _, tm = pb.getJointState(body, 0, physicsClientId=client)
+            t.append(round(n * timestep_s, 9))
+            qs.append(q)
+            vs.append(v)
+        return JointResponse(t, qs, vs, joints.regimes[0].label, inertia[0])
+    finally:
+        pb.disconnect(physicsClientId=client)
