@@ -17,6 +17,10 @@ setup(
     description="Pseudo passive dynamic walkers in PyBullet: genome decoding, bodies, URDF, episodes, and the sim node.",
     license="Apache-2.0",
     entry_points={
-        "console_scripts": ["sim = ppdw_sim.sim_node:main", "evaluate = ppdw_sim.evaluate_cli:main"],
+        "console_scripts": [
+            "sim = ppdw_sim.sim_node:main",
+            "evaluate = ppdw_sim.evaluate_cli:main",
+            "joint_response = ppdw_sim.joint_response_cli:main",
+        ],
     },
 )

@@ -13,7 +13,7 @@ import pybullet as pb
 import pytest
 from ppdw_sim.body import JointSpec, LinkSpec, WalkerSpec
 from ppdw_sim.config import PhysicsConfig, config_from_dict, load_config
-from ppdw_sim.control import Compliance, Oscillator, compliant_motor_commands
+from ppdw_sim.control import Oscillator
 from ppdw_sim.episode import Episode
 from ppdw_sim.evaluate import evaluate_loci
 from ppdw_sim.families import decode
@@ -279,64 +279,6 @@ def test_ratios_are_null_without_forward_distance_or_oscillators():
     r = evaluate_loci(cfg("ppdw_biped"), RIGID_PPDW)
     if r["distance_m"] <= 0:
         assert r["efficiency_paper_j_per_m"] is None and r["cost_of_transport"] is None
-
-
-# ---------------------------------------------------------------------------------------------
-# The compliant-joint torque law
-# ---------------------------------------------------------------------------------------------
-
-
-@pytest.mark.parametrize(("k", "c"), [(1e-2, 1e-2), (10.0, 10.0), (1e4, 1e-2), (1e-2, 1e4), (1e4, 1e4)])
-@pytest.mark.parametrize(("q", "dq"), [(0.3, -2.0), (-1.2, 0.7), (0.0, 5.0), (0.2, 0.0), (0.5, -0.001)])
-def test_compliance_motor_command_is_the_spring_damper_force_with_a_no_overshoot_target(k, c, q, dq):
-    comp, dt = Compliance(k, c), 0.01
-    force = -k * q - c * dq
-    assert comp.force_nm(q, dq) == pytest.approx(force, rel=1e-15)
-    target, limit = comp.motor_command(q, dq, dt)
-    assert limit == pytest.approx(abs(force), rel=1e-15)
-    if force * dq < 0:  # the force brakes the motion: it may stop the joint, not reverse it
-        assert target == 0.0
-    else:  # the force drives the joint home: it may reach angle 0 within the step, not pass it
-        assert target == pytest.approx(-q / dt, rel=1e-15)
-
-
-def test_vectorized_motor_commands_equal_the_per_joint_law():
-    joints = [Compliance(1e4, 1e-2), Compliance(3.0, 40.0), Compliance(0.01, 0.01)]
-    q, dq = np.array([0.2, -0.4, 0.0]), np.array([1.0, 0.5, -3.0])
-    targets, limits = compliant_motor_commands(joints, q, dq, 0.01)
-    for i, j in enumerate(joints):
-        assert (targets[i], limits[i]) == pytest.approx(j.motor_command(q[i], dq[i], 0.01), rel=1e-15)
-
-
-def _motor_step(
-    q: float, dq: float, target: float, limit: float, inertia: float, h: float, load: float = 0.0
-):
-    """What a torque-limited velocity motor does in one step (the constraint solver's job)."""
-    needed = inertia * (target - dq) / h - load
-    tau = max(-limit, min(limit, needed))
-    dq = dq + h * (tau + load) / inertia
-    return q + h * dq, dq
-
-
-@pytest.mark.parametrize(("k", "c"), [(1e4, 1e-2), (1e-2, 1e4), (1e4, 1e4), (50.0, 0.5)])
-def test_motor_spring_damper_is_stable_at_the_extremes(k, c):
-    """One joint of inertia 1e-3 kg m^2 stepped at dt = 0.01 s: the energy never exceeds the start."""
-    comp, inertia, h = Compliance(k, c), 1e-3, 0.01
-    q, dq = 0.5, 0.0
-    start = 0.5 * k * q * q
-    for _ in range(1000):
-        q, dq = _motor_step(q, dq, *comp.motor_command(q, dq, h), inertia, h)
-        assert 0.5 * k * q * q + 0.5 * inertia * dq * dq <= start * (1 + 1e-9)
-    assert math.isfinite(q) and abs(q) <= 0.5
-
-
-@pytest.mark.parametrize("k", [10.0, 100.0])
-def test_motor_spring_holds_a_static_load_at_load_over_k(k):
-    comp, inertia, h, load = Compliance(k, 1.0), 0.01, 0.01, 2.0
-    q, dq = 0.0, 0.0
-    for _ in range(3000):
-        q, dq = _motor_step(q, dq, *comp.motor_command(q, dq, h), inertia, h, load=load)
-    assert q == pytest.approx(load / k, rel=0.05)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -66,10 +66,14 @@ def simulate_joint(
     angle0_rad: float,
     duration_s: float,
     load_nm: float = 0.0,
+    velocity0_rad_s: float = 0.0,
     timestep_s: float = 0.01,
     physics: PhysicsConfig | None = None,
 ) -> JointResponse:
-    """Release the joint at angle0_rad (at rest) and record it for duration_s; ValueError on bad input."""
+    """Release the joint at angle0_rad with velocity0_rad_s and record it for duration_s.
+
+    Raises ValueError naming the argument on bad input.
+    """
     _check("elasticity", elasticity, 0.0, open_low=False)
     _check("viscosity", viscosity, 0.0, open_low=False)
     _check("inertia", inertia_kg_m2, 0.0, 1e6)
@@ -77,6 +81,7 @@ def simulate_joint(
     _check("duration", duration_s, 0.0, 600.0)
     _check("timestep", timestep_s, 0.0, 0.05)
     _check("load", load_nm, -1e6, 1e6, open_low=False)
+    _check("velocity0", velocity0_rad_s, -1e3, 1e3, open_low=False)
     solver = (physics or PhysicsConfig()).solver_iterations
     client = pb.connect(pb.DIRECT)
     try:
@@ -99,12 +104,12 @@ def simulate_joint(
             maxJointVelocity=MAX_JOINT_VELOCITY_RAD_S, physicsClientId=client,
         )  # fmt: skip
         pb.setJointMotorControl2(body, 0, pb.VELOCITY_CONTROL, force=0.0, physicsClientId=client)
-        pb.resetJointState(body, 0, angle0_rad, 0.0, physicsClientId=client)
+        pb.resetJointState(body, 0, angle0_rad, velocity0_rad_s, physicsClientId=client)
         inertia = effective_inertias(client, body, [0])
         joints = CompliantJoints([Compliance(elasticity, viscosity)], inertia, timestep_s)
         steps = int(round(duration_s / timestep_s))
-        t, qs, vs = [0.0], [float(angle0_rad)], [0.0]
-        q, v, tm = float(angle0_rad), 0.0, 0.0
+        t, qs, vs = [0.0], [float(angle0_rad)], [float(velocity0_rad_s)]
+        q, v, tm = float(angle0_rad), float(velocity0_rad_s), 0.0
         for n in range(1, steps + 1):
             torques, targets, limits = joints.commands([q], [v], [tm])
             apply_compliant(client, body, [0], torques, targets, limits)
