@@ -29,9 +29,9 @@ sys.path.insert(0, str(REPO / "src" / "ppdw_evolve"))
 if os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST") != "LOCALHOST":
     sys.exit("ROS_AUTOMATIC_DISCOVERY_RANGE must be LOCALHOST (DDS stays on this machine)")
 
-from ppdw_evolve.mcap_reader import scan  # noqa: E402
-from ppdw_evolve.recorder import Recorder  # noqa: E402
-from ppdw_evolve.walk_replay import WalkFrame, write_walk_replay  # noqa: E402
+from ppdw_evolve.mcap.reader import scan  # noqa: E402
+from ppdw_evolve.mcap.recorder import Recorder  # noqa: E402
+from ppdw_evolve.mcap.walk_replay import WalkFrame, write_walk_replay  # noqa: E402
 from rclpy.serialization import serialize_message  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 

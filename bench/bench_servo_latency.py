@@ -33,9 +33,9 @@ if os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST") != "LOCAL
 import numpy as np  # noqa: E402
 import rclpy  # noqa: E402
 from ppdw_servo_bridge.demo_stream import load_params_file  # noqa: E402
-from ppdw_servo_bridge.mock_device import PtyDevice  # noqa: E402
-from ppdw_servo_bridge.mock_maestro import MaestroEmulator  # noqa: E402
-from ppdw_servo_bridge.processes import Proc, child_env, default_install_dir, executable, ros_args  # noqa: E402
+from ppdw_servo_bridge.mock.device import PtyDevice  # noqa: E402
+from ppdw_servo_bridge.mock.maestro import MaestroEmulator  # noqa: E402
+from ppdw_servo_bridge.nodes.processes import Proc, child_env, default_install_dir, executable, ros_args  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 

@@ -18,13 +18,13 @@ setup(
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-            "evolve = ppdw_evolve.evolve_node:main",
-            "export = ppdw_evolve.export_cli:main",
-            "record = ppdw_evolve.record_node:main",
-            "play = ppdw_evolve.play_node:main",
-            "mcap_info = ppdw_evolve.mcap_info_cli:main",
-            "report = ppdw_evolve.report_cli:main",
-            "robustness = ppdw_evolve.robustness_cli:main",
+            "evolve = ppdw_evolve.nodes.evolve:main",
+            "export = ppdw_evolve.nodes.export:main",
+            "record = ppdw_evolve.nodes.record:main",
+            "play = ppdw_evolve.nodes.play:main",
+            "mcap_info = ppdw_evolve.nodes.mcap_info:main",
+            "report = ppdw_evolve.nodes.report:main",
+            "robustness = ppdw_evolve.nodes.robustness:main",
         ],
     },
 )

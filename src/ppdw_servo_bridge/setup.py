@@ -18,9 +18,9 @@ setup(
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-            "bridge = ppdw_servo_bridge.bridge_node:main",
-            "gait_player = ppdw_servo_bridge.gait_player_node:main",
-            "mock_servo = ppdw_servo_bridge.mock_servo_cli:main",
+            "bridge = ppdw_servo_bridge.nodes.bridge:main",
+            "gait_player = ppdw_servo_bridge.nodes.gait_player:main",
+            "mock_servo = ppdw_servo_bridge.nodes.mock_servo:main",
         ],
     },
 )

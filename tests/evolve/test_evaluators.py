@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from ppdw_evolve.evaluators import DaskEvaluator, EvaluationError, LocalEvaluator, make_evaluator
-from ppdw_evolve.evolution import run_evolution
-from ppdw_evolve.ga import ElitistGA
-from ppdw_evolve.store import ResultsStore
+from ppdw_evolve.evaluation.backends import DaskEvaluator, EvaluationError, LocalEvaluator, make_evaluator
+from ppdw_evolve.evolution.ga import ElitistGA
+from ppdw_evolve.evolution.run import run_evolution
+from ppdw_evolve.store.results import ResultsStore
 from test_evaluators_fakes import N_LOCI, FakeConfig, failing_eval, fake_eval, jittery_eval, no_fitness_eval
 
 CONFIG = FakeConfig().with_ga(population=8, generations=4)

@@ -17,7 +17,7 @@ from conftest import REPO, executable
 
 sys.path.insert(0, str(REPO / "src" / "ppdw_evolve"))
 
-from ppdw_evolve.store import ResultsStore  # noqa: E402
+from ppdw_evolve.store.results import ResultsStore  # noqa: E402
 
 TINY = ["-p", "config:=configs/demo.yaml", "-p", "seeds:=2", "-p", "generations:=3", "-p", "population:=6",
         "-p", "duration_s:=1.5"]  # fmt: skip

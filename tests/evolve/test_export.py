@@ -6,10 +6,11 @@ import json
 import sqlite3
 
 import pytest
-from ppdw_evolve.evaluators import LocalEvaluator
-from ppdw_evolve.evolution import run_evolution
-from ppdw_evolve.export_cli import export_best, main
-from ppdw_evolve.store import ResultsStore
+from ppdw_evolve.evaluation.backends import LocalEvaluator
+from ppdw_evolve.evolution.run import run_evolution
+from ppdw_evolve.nodes.export import main
+from ppdw_evolve.store.export import export_best
+from ppdw_evolve.store.results import ResultsStore
 from test_evaluators_fakes import N_LOCI, FakeConfig, fake_eval
 
 CONFIG = FakeConfig().with_ga(population=8, generations=5)

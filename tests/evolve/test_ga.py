@@ -1,4 +1,4 @@
-"""The paper's elite GA (ppdw_evolve.ga): selection, duplication, crossover, mutation, ask/tell, resume."""
+"""The paper's elite GA (ppdw_evolve.evolution.ga): selection, duplication, crossover, mutation, ask/tell, resume."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import json
 
 import numpy as np
 import pytest
-from ppdw_evolve.ga import ElitistGA, population_digest, quantize, to_levels
+from ppdw_evolve.evolution.ga import ElitistGA, population_digest, quantize, to_levels
 
 
 def ga_with(rows, cx=0.0, mu=0.0, seed=0, generation=0) -> ElitistGA:

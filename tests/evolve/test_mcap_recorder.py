@@ -14,9 +14,9 @@ import yaml
 from mcap.reader import make_reader
 from mcap.records import Message
 from mcap_ros2.reader import read_ros2_messages
-from ppdw_evolve.mcap_reader import RecordStream, iter_raw_messages, part_paths, scan
-from ppdw_evolve.mcap_schema import TRANSIENT_LOCAL_OFFER, parse_offered_qos_profiles, ros2msg_schema
-from ppdw_evolve.recorder import Recorder
+from ppdw_evolve.mcap.reader import RecordStream, iter_raw_messages, part_paths, scan
+from ppdw_evolve.mcap.recorder import Recorder
+from ppdw_evolve.mcap.schema import TRANSIENT_LOCAL_OFFER, parse_offered_qos_profiles, ros2msg_schema
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -111,7 +111,7 @@ CHILD = textwrap.dedent(
     import os, signal, sys
     from rclpy.serialization import serialize_message
     from sensor_msgs.msg import JointState
-    from ppdw_evolve.recorder import Recorder
+    from ppdw_evolve.mcap.recorder import Recorder
     rec = Recorder(sys.argv[1], chunk_size=1500)
     for i in range(int(sys.argv[2])):
         rec.write("/joint_states", "sensor_msgs/msg/JointState",

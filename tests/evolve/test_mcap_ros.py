@@ -17,10 +17,10 @@ import rclpy
 from conftest import executable
 from mcap.reader import make_reader
 from mcap_ros2.reader import read_ros2_messages
-from ppdw_evolve.mcap_reader import part_paths, scan
-from ppdw_evolve.mcap_schema import TRANSIENT_LOCAL_OFFER, parse_offered_qos_profiles
-from ppdw_evolve.recorder import Recorder
-from ppdw_evolve.walk_replay import tf_message_cdr
+from ppdw_evolve.mcap.reader import part_paths, scan
+from ppdw_evolve.mcap.recorder import Recorder
+from ppdw_evolve.mcap.schema import TRANSIENT_LOCAL_OFFER, parse_offered_qos_profiles
+from ppdw_evolve.mcap.walk_replay import tf_message_cdr
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -237,7 +237,7 @@ def test_record_kill_9_recovers_complete_chunks(
     assert not info.indexed
     n = info.message_count
     assert 200 - 1500 // 60 <= n < 200  # only the open chunk (< 1500 bytes of ~70-byte records) is lost
-    from ppdw_evolve.mcap_reader import iter_raw_messages
+    from ppdw_evolve.mcap.reader import iter_raw_messages
 
     got = [deserialize_message(m.data, JointState) for m in iter_raw_messages(out)]
     assert got == msgs[:n]

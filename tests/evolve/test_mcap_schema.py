@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 import yaml
-from ppdw_evolve.mcap_schema import (
+from ppdw_evolve.mcap.schema import (
     TRANSIENT_LOCAL_OFFER,
     QosOffer,
     bag_metadata_yaml,

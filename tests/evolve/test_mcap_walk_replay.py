@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from mcap.reader import make_reader
 from mcap_ros2.reader import read_ros2_messages
-from ppdw_evolve.mcap_schema import parse_offered_qos_profiles
-from ppdw_evolve.recorder import Recorder
-from ppdw_evolve.walk_replay import WalkFrame, urdf_link_parents, write_walk_replay
+from ppdw_evolve.mcap.recorder import Recorder
+from ppdw_evolve.mcap.schema import parse_offered_qos_profiles
+from ppdw_evolve.mcap.walk_replay import WalkFrame, urdf_link_parents, write_walk_replay
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 

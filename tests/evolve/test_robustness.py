@@ -7,13 +7,12 @@ import math
 from pathlib import Path
 
 import pytest
-from ppdw_evolve.evolve_job import EvolveJob, JobSettings
-from ppdw_evolve.robustness import VARIANT_NAMES, evaluate_variant, variant_config
-from ppdw_evolve.store import ResultsStore
+from ppdw_evolve.evolution.job import EvolveJob, JobSettings
+from ppdw_evolve.nodes import robustness as robustness_cli
+from ppdw_evolve.report.robustness import VARIANT_NAMES, evaluate_variant, variant_config
+from ppdw_evolve.store.results import ResultsStore
 from ppdw_sim.config import load_config
 from ppdw_sim.evaluate import evaluate_loci
-
-from ppdw_evolve import robustness_cli
 
 REPO = Path(__file__).resolve().parents[2]
 

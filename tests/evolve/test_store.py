@@ -8,8 +8,14 @@ import sqlite3
 
 import numpy as np
 import pytest
-from ppdw_evolve.ga import ElitistGA
-from ppdw_evolve.store import ConfigMismatchError, ResultsStore, SchemaError, StoreError, StoreExistsError
+from ppdw_evolve.evolution.ga import ElitistGA
+from ppdw_evolve.store.results import (
+    ConfigMismatchError,
+    ResultsStore,
+    SchemaError,
+    StoreError,
+    StoreExistsError,
+)
 from test_evaluators_fakes import N_LOCI, FakeConfig, fake_eval
 
 CONFIG = FakeConfig().with_ga(population=6)

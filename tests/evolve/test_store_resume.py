@@ -12,10 +12,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from ppdw_evolve.evaluators import Evaluator, LocalEvaluator
-from ppdw_evolve.evolution import run_evolution
-from ppdw_evolve.progress import GenerationProgress, format_duration, format_progress
-from ppdw_evolve.store import ResultsStore, StoreError
+from ppdw_evolve.evaluation.backends import Evaluator, LocalEvaluator
+from ppdw_evolve.evolution.progress import GenerationProgress, format_duration, format_progress
+from ppdw_evolve.evolution.run import run_evolution
+from ppdw_evolve.store.results import ResultsStore, StoreError
 from test_evaluators_fakes import N_LOCI, FakeConfig, fake_eval
 
 HERE = Path(__file__).resolve().parent
@@ -104,9 +104,9 @@ KILL_SCRIPT = """
 import sys
 sys.path[:0] = sys.argv[2:]
 from test_evaluators_fakes import N_LOCI, FakeConfig, slow_eval
-from ppdw_evolve.evaluators import LocalEvaluator
-from ppdw_evolve.evolution import run_evolution
-from ppdw_evolve.store import ResultsStore
+from ppdw_evolve.evaluation.backends import LocalEvaluator
+from ppdw_evolve.evolution.run import run_evolution
+from ppdw_evolve.store.results import ResultsStore
 config = FakeConfig().with_ga(population=10, generations=30)
 with LocalEvaluator(config, slow_eval) as ev, ResultsStore.create(sys.argv[1], config) as store:
     run_evolution(config, ev, store, [0, 1], n_loci=N_LOCI)

@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import pytest
-
-from ppdw_servo_bridge import maestro, ssc32
+from ppdw_servo_bridge.protocols import maestro, ssc32
 
 pytestmark = pytest.mark.timeout(30)
 

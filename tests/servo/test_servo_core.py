@@ -7,13 +7,12 @@ import math
 
 import pytest
 import serial
-from ppdw_servo_bridge.bridge_core import BridgeCore, Mode
-from ppdw_servo_bridge.calibration import JointCalibration, SafetyLimiter
-from ppdw_servo_bridge.config import bridge_config, parse_joint_map, parse_safe_rad
-from ppdw_servo_bridge.drivers import make_driver
-from ppdw_servo_bridge.transport import SerialTransport, TransportError
-
-from ppdw_servo_bridge import maestro
+from ppdw_servo_bridge.bridge.calibration import JointCalibration, SafetyLimiter
+from ppdw_servo_bridge.bridge.config import bridge_config, parse_joint_map, parse_safe_rad
+from ppdw_servo_bridge.bridge.core import BridgeCore, Mode
+from ppdw_servo_bridge.bridge.drivers import make_driver
+from ppdw_servo_bridge.bridge.transport import SerialTransport, TransportError
+from ppdw_servo_bridge.protocols import maestro
 
 pytestmark = pytest.mark.timeout(30)
 H = bytes.fromhex

@@ -21,8 +21,8 @@ import rclpy
 import yaml
 from conftest import REPO, executable
 from diagnostic_msgs.msg import DiagnosticArray
-from ppdw_servo_bridge.mock_device import LogEvent, read_event_log
-from ppdw_servo_bridge.processes import Proc, child_env, ros_args, start_mock
+from ppdw_servo_bridge.mock.device import LogEvent, read_event_log
+from ppdw_servo_bridge.nodes.processes import Proc, child_env, ros_args, start_mock
 from ppdw_sim.control import Gait, Oscillator
 from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.msg import ParameterType, ParameterValue

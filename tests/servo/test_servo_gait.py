@@ -6,8 +6,8 @@ import json
 import math
 
 import pytest
-from ppdw_servo_bridge.gait_source import gait_from_dict, load_gait
-from ppdw_servo_bridge.playback import Playback
+from ppdw_servo_bridge.gait.playback import Playback
+from ppdw_servo_bridge.gait.source import gait_from_dict, load_gait
 from ppdw_sim.control import Gait, Oscillator
 
 pytestmark = pytest.mark.timeout(30)

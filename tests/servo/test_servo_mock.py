@@ -7,13 +7,12 @@ import signal
 import subprocess
 
 import pytest
-from ppdw_servo_bridge.mock_device import EventLog, PtyDevice, read_event_log
-from ppdw_servo_bridge.mock_maestro import MaestroEmulator
-from ppdw_servo_bridge.mock_ssc32 import Ssc32Emulator
-from ppdw_servo_bridge.processes import child_env
-from ppdw_servo_bridge.transport import SerialTransport
-
-from ppdw_servo_bridge import maestro, ssc32
+from ppdw_servo_bridge.bridge.transport import SerialTransport
+from ppdw_servo_bridge.mock.device import EventLog, PtyDevice, read_event_log
+from ppdw_servo_bridge.mock.maestro import MaestroEmulator
+from ppdw_servo_bridge.mock.ssc32 import Ssc32Emulator
+from ppdw_servo_bridge.nodes.processes import child_env
+from ppdw_servo_bridge.protocols import maestro, ssc32
 
 pytestmark = pytest.mark.timeout(30)
 H = bytes.fromhex

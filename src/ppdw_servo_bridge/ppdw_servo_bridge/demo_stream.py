@@ -19,11 +19,18 @@ from pathlib import Path
 
 import yaml
 
-from ppdw_servo_bridge.config import BridgeConfig, bridge_config
-from ppdw_servo_bridge.gait_source import load_gait
-from ppdw_servo_bridge.mock_device import LogEvent, read_event_log
-from ppdw_servo_bridge.playback import Playback
-from ppdw_servo_bridge.processes import Proc, child_env, default_install_dir, executable, ros_args, start_mock
+from ppdw_servo_bridge.bridge.config import BridgeConfig, bridge_config
+from ppdw_servo_bridge.gait.playback import Playback
+from ppdw_servo_bridge.gait.source import load_gait
+from ppdw_servo_bridge.mock.device import LogEvent, read_event_log
+from ppdw_servo_bridge.nodes.processes import (
+    Proc,
+    child_env,
+    default_install_dir,
+    executable,
+    ros_args,
+    start_mock,
+)
 
 RATE_HZ = 50.0
 

@@ -7,7 +7,7 @@ for bit whatever the backend or worker count, provided ``fn`` is deterministic.
 
 * :class:`LocalEvaluator`: a process pool of ``workers`` processes (``workers=1`` runs in-process).
 * :class:`DaskEvaluator`: ``distributed`` tasks on an embedded LocalCluster or a given scheduler.
-* ``ppdw_evolve.ros_evaluator.RosEvaluator`` (separate module): sim nodes in the ROS graph.
+* ``ppdw_evolve.evaluation.ros.RosEvaluator`` (separate module): sim nodes in the ROS graph.
 """
 
 from __future__ import annotations
@@ -259,11 +259,11 @@ def make_evaluator(
     workers: int = 1,
     scheduler_address: str | None = None,
 ) -> Evaluator:
-    """A ``local`` or ``dask`` evaluator (the ``ros`` backend lives in ``ros_evaluator``)."""
+    """A ``local`` or ``dask`` evaluator (the ``ros`` backend lives in ``evaluation.ros``)."""
     if backend == "local":
         return LocalEvaluator(config, eval_fn, workers)
     if backend == "dask":
         return DaskEvaluator(config, eval_fn, workers, scheduler_address or None)
     raise ValueError(
-        f"unknown evaluator backend {backend!r}: expected 'local' or 'dask' (or 'ros' via ros_evaluator)"
+        f"unknown evaluator backend {backend!r}: expected 'local' or 'dask' (or 'ros' via evaluation.ros)"
     )

@@ -30,7 +30,7 @@ from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 from std_msgs.msg import String
 
-from .evaluators import EvaluationError, Evaluator
+from ppdw_evolve.evaluation.backends import EvaluationError, Evaluator
 
 log = logging.getLogger(__name__)
 RECORD_ONLY_KEYS = ("loci", "config", "episode")

@@ -15,11 +15,11 @@ from typing import Any
 import yaml
 from ppdw_sim.config import ConfigError, ExperimentConfig, load_config
 
-from .evaluators import EvaluationError, Evaluator
-from .evolution import run_evolution
-from .export_cli import export_best
-from .progress import format_progress
-from .store import ResultsStore, StoreError
+from ppdw_evolve.evaluation.backends import EvaluationError, Evaluator
+from ppdw_evolve.evolution.progress import format_progress
+from ppdw_evolve.evolution.run import run_evolution
+from ppdw_evolve.store.export import export_best
+from ppdw_evolve.store.results import ResultsStore, StoreError
 
 log = logging.getLogger("ppdw_evolve")
 
@@ -107,14 +107,14 @@ class EvolveJob:
     def _make_evaluator(self) -> Evaluator:
         s = self.s
         if s.backend == "ros":
-            from .ros_evaluator import RosEvaluator
+            from ppdw_evolve.evaluation.ros import RosEvaluator
 
             if self.node is None:
                 raise JobError("the ros backend needs a ROS node")
             return RosEvaluator(
                 self.node, str(self._config_file()), s.workers, s.episode_timeout_s, s.discover_s
             )
-        from .evaluators import DaskEvaluator, LocalEvaluator
+        from ppdw_evolve.evaluation.backends import DaskEvaluator, LocalEvaluator
 
         if s.backend == "local":
             return LocalEvaluator(self.config, workers=s.workers)
@@ -149,7 +149,7 @@ class EvolveJob:
             if warm_up is not None:  # start worker processes before the first timed generation
                 warm_up()
             if self.s.record:
-                from .run_recorder import RunRecorder
+                from ppdw_evolve.mcap.run_recorder import RunRecorder
 
                 self.recorder = RunRecorder(
                     Path(self.s.record_dir), self.config.name, all_episodes=self.s.record_all_episodes

@@ -1,11 +1,11 @@
 """The run loop: for each seed, ask -> evaluate -> tell -> commit, resuming from the store.
 
-Pure (no ROS): the evolve node builds a config, an :class:`~ppdw_evolve.evaluators.Evaluator` and a
-:class:`~ppdw_evolve.store.ResultsStore` and calls :func:`run_evolution`.
+Pure (no ROS): the evolve node builds a config, an :class:`~ppdw_evolve.evaluation.backends.Evaluator` and a
+:class:`~ppdw_evolve.store.results.ResultsStore` and calls :func:`run_evolution`.
 
 Resume: a seed whose last committed generation is ``g`` is continued by rebuilding the GA from the
 stored population and fitnesses of ``g`` (the GA's randomness depends only on seed and generation,
-see :mod:`ppdw_evolve.ga`); the rebuilt next population is checked against the digest stored with
+see :mod:`ppdw_evolve.evolution.ga`); the rebuilt next population is checked against the digest stored with
 ``g``. A seed with all its generations committed is skipped.
 """
 
@@ -20,10 +20,10 @@ from typing import Any
 
 import numpy as np
 
-from .evaluators import Evaluator, check_results
-from .ga import ElitistGA, population_digest, to_levels
-from .progress import GenerationProgress, format_progress
-from .store import ResultsStore, StoreError
+from ppdw_evolve.evaluation.backends import Evaluator, check_results
+from ppdw_evolve.evolution.ga import ElitistGA, population_digest, to_levels
+from ppdw_evolve.evolution.progress import GenerationProgress, format_progress
+from ppdw_evolve.store.results import ResultsStore, StoreError
 
 log = logging.getLogger(__name__)
 

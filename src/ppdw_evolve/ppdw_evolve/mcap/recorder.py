@@ -5,7 +5,7 @@ definition as rosbag2 writes it), message encoding ``cdr``, channel metadata
 ``offered_qos_profiles`` and ``topic_type_hash``, and a ``rosbag2`` metadata record whose
 ``serialized_metadata`` YAML carries ``ros_distro`` (written when a file opens and again when it
 closes, as rosbag2 does). Chunks go straight to the OS (no user-space buffer), so after a
-``kill -9`` every completed chunk is in the file; ``mcap_reader`` reads such files.
+``kill -9`` every completed chunk is in the file; ``mcap.reader`` reads such files.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from typing import Any
 
 from mcap.writer import CompressionType, Writer
 
-from ppdw_evolve.mcap_schema import (
+from ppdw_evolve.mcap.schema import (
     QosOffer,
     bag_metadata_yaml,
     canonical_type_name,

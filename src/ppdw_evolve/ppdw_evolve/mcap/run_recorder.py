@@ -22,8 +22,8 @@ from ppdw_sim.episode import Episode
 from ppdw_sim.families import decode
 from ppdw_sim.urdf import to_urdf
 
-from .recorder import Recorder
-from .walk_replay import WalkFrame, write_walk_replay
+from ppdw_evolve.mcap.recorder import Recorder
+from ppdw_evolve.mcap.walk_replay import WalkFrame, write_walk_replay
 
 STATUS_TYPE = "diagnostic_msgs/msg/DiagnosticStatus"
 ARRAY_TYPE = "std_msgs/msg/Float64MultiArray"

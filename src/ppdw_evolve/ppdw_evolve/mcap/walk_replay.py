@@ -17,8 +17,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from ppdw_evolve.mcap_schema import TRANSIENT_LOCAL_OFFER, QosOffer, ros2msg_schema
-from ppdw_evolve.recorder import Recorder
+from ppdw_evolve.mcap.recorder import Recorder
+from ppdw_evolve.mcap.schema import TRANSIENT_LOCAL_OFFER, QosOffer, ros2msg_schema
 
 _LOG = logging.getLogger(__name__)
 

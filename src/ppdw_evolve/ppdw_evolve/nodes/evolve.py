@@ -23,14 +23,14 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayout
 
-from .evolve_job import EvolveJob, JobError, JobSettings
+from ppdw_evolve.evolution.job import EvolveJob, JobError, JobSettings
 
 BACKENDS = ("ros", "local", "dask")
 INTERRUPTED = "evolve: interrupted: the last committed generation is kept; resume with resume:=true"
 
 
 class EvolveNode(Node):
-    """Maps parameters and topics onto :class:`~ppdw_evolve.evolve_job.EvolveJob`."""
+    """Maps parameters and topics onto :class:`~ppdw_evolve.evolution.job.EvolveJob`."""
 
     def __init__(self) -> None:
         super().__init__("evolve")

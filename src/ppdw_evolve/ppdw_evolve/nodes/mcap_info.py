@@ -12,7 +12,7 @@ import logging
 import sys
 from collections.abc import Sequence
 
-from ppdw_evolve.mcap_reader import FileInfo, part_paths, scan
+from ppdw_evolve.mcap.reader import FileInfo, part_paths, scan
 
 _LOG = logging.getLogger("mcap_info")
 

@@ -1,4 +1,5 @@
-"""The main() plumbing the record and play nodes share: init, spin, clean stop, exit code.
+"""What the record and play nodes share: main() plumbing (init, spin, clean stop, exit code), the
+message-type import and the number check of parameter values.
 
 SIGINT/SIGTERM (rclpy's handlers turn them into ExternalShutdownException, or a failure inside a
 call once the context is gone) are a normal stop; a startup error of the given kinds is one log
@@ -7,9 +8,10 @@ line and exit code 2; anything else while the context is alive is a real bug and
 
 from __future__ import annotations
 
+import importlib
 import logging
 from collections.abc import Callable
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
@@ -52,3 +54,20 @@ def run_node(
             node.destroy_node()
         rclpy.try_shutdown()
     return code
+
+
+def import_message_type(type_name: str) -> Any:
+    """``"sensor_msgs/msg/JointState"`` -> the Python message class; ImportError/ValueError if absent."""
+    parts = type_name.split("/")
+    if len(parts) != 3 or parts[1] != "msg":
+        raise ValueError(f"not a message type name: {type_name!r}")
+    module = importlib.import_module(f"{parts[0]}.msg")
+    try:
+        return getattr(module, parts[2])
+    except AttributeError as exc:
+        raise ImportError(f"{parts[0]}.msg has no type {parts[2]}") from exc
+
+
+def is_number(value: Any) -> bool:
+    """True for int/float parameter values (not bool): float parameters also accept ``:=1``."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool)

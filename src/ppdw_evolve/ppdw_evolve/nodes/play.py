@@ -1,6 +1,6 @@
 """``ros2 run ppdw_evolve play logs/run.mcap``: republish a recording with its original timing.
 
-Thin node over ``ppdw_evolve.mcap_reader``. Messages are published as recorded CDR bytes, spaced
+Thin node over ``ppdw_evolve.mcap.reader``. Messages are published as recorded CDR bytes, spaced
 by their log times divided by ``rate``; each publisher offers the QoS recorded in the channel's
 ``offered_qos_profiles`` (so latched topics stay latched). Topics whose type has no Python
 message class here (e.g. tf2_msgs) are skipped with a warning.
@@ -25,10 +25,9 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.task import Future
 
-from ppdw_evolve.mcap_reader import RawMessage, iter_raw_messages, part_paths, scan
-from ppdw_evolve.mcap_schema import parse_offered_qos_profiles
-from ppdw_evolve.node_main import run_node
-from ppdw_evolve.record_node import import_message_type, is_number
+from ppdw_evolve.mcap.reader import RawMessage, iter_raw_messages, part_paths, scan
+from ppdw_evolve.mcap.schema import parse_offered_qos_profiles
+from ppdw_evolve.nodes.node_main import import_message_type, is_number, run_node
 
 _LOG = logging.getLogger("ppdw_play")
 

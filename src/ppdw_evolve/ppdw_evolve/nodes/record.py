@@ -1,6 +1,6 @@
 """``ros2 run ppdw_evolve record``: record ROS 2 topics into a rosbag2-style MCAP file.
 
-Thin node around ``ppdw_evolve.recorder.Recorder``. Subscribes raw (CDR bytes) to every listed
+Thin node around ``ppdw_evolve.mcap.recorder.Recorder``. Subscribes raw (CDR bytes) to every listed
 topic (empty ``topics`` = every visible topic, also ones appearing later; the graph is polled),
 with a QoS request adapted to the publishers' offers as rosbag2 does (transient-local if all
 offer it, so latched ``robot_description`` is recorded). Ctrl-C / SIGTERM finish the file.
@@ -8,7 +8,6 @@ offer it, so latched ``robot_description`` is recorded). Ctrl-C / SIGTERM finish
 
 from __future__ import annotations
 
-import importlib
 import logging
 import sys
 import time
@@ -24,21 +23,9 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.topic_endpoint_info import TopicEndpointInfo
 from rclpy.validate_full_topic_name import validate_full_topic_name
 
-from ppdw_evolve.mcap_schema import QosOffer
-from ppdw_evolve.node_main import run_node
-from ppdw_evolve.recorder import COMPRESSIONS, Recorder, part_path
-
-
-def import_message_type(type_name: str) -> Any:
-    """``"sensor_msgs/msg/JointState"`` -> the Python message class; ImportError/ValueError if absent."""
-    parts = type_name.split("/")
-    if len(parts) != 3 or parts[1] != "msg":
-        raise ValueError(f"not a message type name: {type_name!r}")
-    module = importlib.import_module(f"{parts[0]}.msg")
-    try:
-        return getattr(module, parts[2])
-    except AttributeError as exc:
-        raise ImportError(f"{parts[0]}.msg has no type {parts[2]}") from exc
+from ppdw_evolve.mcap.recorder import COMPRESSIONS, Recorder, part_path
+from ppdw_evolve.mcap.schema import QosOffer
+from ppdw_evolve.nodes.node_main import import_message_type, is_number, run_node
 
 
 def qos_offer(profile: QoSProfile) -> QosOffer:
@@ -67,11 +54,6 @@ def request_qos(offers: list[TopicEndpointInfo], depth: int = 1000) -> QoSProfil
         reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
         durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
     )
-
-
-def is_number(value: Any) -> bool:
-    """True for int/float parameter values (not bool): float parameters also accept ``:=1``."""
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
 _CHECKS: dict[str, tuple[Callable[[Any], bool], str]] = {

@@ -14,8 +14,8 @@ import logging
 import sys
 from collections.abc import Sequence
 
-from .report_build import ReportOptions, build_report
-from .store import StoreError
+from ppdw_evolve.report.build import ReportOptions, build_report
+from ppdw_evolve.store.results import StoreError
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -2,7 +2,7 @@
 
 Usage: ``robustness --db DB [--out FILE] [--seeds ...] [--workers N]``. Perturbations: a halved time
 step, friction 0.8/1.2, ground stiffness x0.5/x2 and a 2-degree slope up and down (see
-:mod:`ppdw_evolve.robustness`). Prints the table; ``--out`` writes it as Markdown (``.md``) or JSON
+:mod:`ppdw_evolve.report.robustness`). Prints the table; ``--out`` writes it as Markdown (``.md``) or JSON
 (``.json``). No ROS needed.
 """
 
@@ -15,9 +15,9 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from .report_data import ReportError, load_run
-from .robustness import ROBUST_MIN_KEPT, markdown_table, run_robustness
-from .store import ResultsStore, StoreError
+from ppdw_evolve.report.data import ReportError, load_run
+from ppdw_evolve.report.robustness import ROBUST_MIN_KEPT, markdown_table, run_robustness
+from ppdw_evolve.store.results import ResultsStore, StoreError
 
 
 def robustness_for_db(db: str, seeds: Sequence[int] | None = None, workers: int = 1):

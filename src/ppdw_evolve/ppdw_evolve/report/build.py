@@ -13,12 +13,17 @@ from pathlib import Path
 
 import numpy as np
 
-from . import report_data as data
-from . import report_exp2 as exp2
-from . import report_figures as figs
-from . import report_markdown as md
-from . import report_paper as paper
-from .report_sim import (
+from ppdw_evolve.report import data, exp2, paper
+from ppdw_evolve.report import figures as figs
+from ppdw_evolve.report import markdown as md
+from ppdw_evolve.report.robustness import (
+    ROBUST_MIN_KEPT,
+    VARIANT_NAMES,
+    RobustnessReport,
+    markdown_table,
+    run_robustness,
+)
+from ppdw_evolve.report.sim import (
     dominant_frequency_hz,
     plotted_joints,
     record_trajectory,
@@ -26,8 +31,7 @@ from .report_sim import (
     spectrum,
     write_urdf,
 )
-from .robustness import ROBUST_MIN_KEPT, VARIANT_NAMES, RobustnessReport, markdown_table, run_robustness
-from .store import code_version
+from ppdw_evolve.store.results import code_version
 
 log = logging.getLogger(__name__)
 

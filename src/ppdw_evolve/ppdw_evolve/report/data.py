@@ -18,8 +18,8 @@ from ppdw_sim.control import Compliance
 from ppdw_sim.families import decode
 from ppdw_sim.genome import BIPED_SETS, QUADRUPED_SETS
 
-from . import report_paper as paper
-from .store import ResultsStore, StoreError
+from ppdw_evolve.report import paper
+from ppdw_evolve.store.results import ResultsStore, StoreError
 
 SINGLE_ACTUATOR_BODY = "biped_single_actuator"
 BIPED_BODIES = ("biped", "biped_single_actuator", "biped_active")

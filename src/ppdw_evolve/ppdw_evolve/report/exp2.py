@@ -7,8 +7,8 @@ from collections.abc import Sequence
 
 from ppdw_sim.genome import SINGLE_ACTUATOR_CHOICES
 
-from . import report_paper as paper
-from .report_data import Walker, energy_episode_kj, finite
+from ppdw_evolve.report import paper
+from ppdw_evolve.report.data import Walker, energy_episode_kj, finite
 
 
 def single_actuator_type(w: Walker) -> str:

@@ -1,7 +1,7 @@
 """The report's figures (matplotlib, Agg backend): Figs. 4, 6, 7 and 12 of the paper, and robustness.
 
 Every function writes one PNG and returns its path; inputs are plain data from
-:mod:`ppdw_evolve.report_data`, :mod:`ppdw_evolve.report_sim` and :mod:`ppdw_evolve.robustness`.
+:mod:`ppdw_evolve.report.data`, :mod:`ppdw_evolve.report.sim` and :mod:`ppdw_evolve.report.robustness`.
 """
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import report_paper as paper  # noqa: E402
-from .report_sim import Trajectory, spectrum  # noqa: E402
+from ppdw_evolve.report import paper  # noqa: E402
+from ppdw_evolve.report.sim import Trajectory, spectrum  # noqa: E402
 
 MARKERS = {"hip": "o", "knee": "X", "ankle": "^", "torso": "s"}
 COLOURS = {"hip": "tab:blue", "knee": "tab:red", "ankle": "tab:green", "torso": "tab:orange"}

@@ -8,8 +8,8 @@ import html
 import re
 from collections.abc import Sequence
 
-from . import report_paper as paper
-from .report_data import CLASSES
+from ppdw_evolve.report import paper
+from ppdw_evolve.report.data import CLASSES
 
 CLASS_CONDITIONS = {
     "free": "Ce < 10 and Cv < 10",
@@ -43,7 +43,7 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
 
 
 def table6_ours(rows: Sequence[dict]) -> str:
-    """Our Table 6 (rows of :func:`report_data.table6_rows`)."""
+    """Our Table 6 (rows of :func:`data.table6_rows`)."""
     head = ["rank", "seed", "gen", "distance (m)", "cycle (s)", "angular velocity (rad/s)",
             "efficiency (J/m, eq. 3)", "cost of transport", "actuated sets", "actuated DOFs", "status"]  # fmt: skip
     out = []

@@ -13,7 +13,7 @@ import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
-from ppdw_servo_bridge.logutil import ThrottledLogger
+from ppdw_servo_bridge.bridge.logutil import ThrottledLogger
 
 _LOG = logging.getLogger(__name__)
 

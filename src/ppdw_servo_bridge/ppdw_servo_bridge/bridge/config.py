@@ -13,8 +13,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from ppdw_servo_bridge.calibration import JointCalibration
-from ppdw_servo_bridge.drivers import PROTOCOLS, make_driver
+from ppdw_servo_bridge.bridge.calibration import JointCalibration
+from ppdw_servo_bridge.bridge.drivers import PROTOCOLS, make_driver
 
 #: Global bridge parameters and their defaults.
 BRIDGE_DEFAULTS: dict[str, Any] = {

@@ -17,10 +17,10 @@ import time
 from collections.abc import Callable, Collection, Mapping, Sequence
 from enum import StrEnum
 
-from ppdw_servo_bridge.calibration import JointCalibration, SafetyLimiter
-from ppdw_servo_bridge.drivers import ServoDriver
-from ppdw_servo_bridge.logutil import ThrottledLogger
-from ppdw_servo_bridge.transport import SerialTransport
+from ppdw_servo_bridge.bridge.calibration import JointCalibration, SafetyLimiter
+from ppdw_servo_bridge.bridge.drivers import ServoDriver
+from ppdw_servo_bridge.bridge.logutil import ThrottledLogger
+from ppdw_servo_bridge.bridge.transport import SerialTransport
 
 _LOG = logging.getLogger(__name__)
 

@@ -11,8 +11,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from ppdw_servo_bridge import maestro, ssc32
-from ppdw_servo_bridge.calibration import JointCalibration
+from ppdw_servo_bridge.bridge.calibration import JointCalibration
+from ppdw_servo_bridge.protocols import maestro, ssc32
 
 PROTOCOLS = ("maestro", "maestro_pololu", "ssc32")
 

@@ -1,6 +1,6 @@
 """Mock servo controllers on a pseudo-terminal: shared pieces and the pty runner.
 
-An emulator (:mod:`.mock_maestro`, :mod:`.mock_ssc32`) turns received bytes into replies and
+An emulator (:mod:`.maestro`, :mod:`.ssc32`) turns received bytes into replies and
 channel state; :class:`ServoChannel` moves a channel's position toward its target under speed and
 acceleration limits; :class:`EventLog` records every target (and error) to a CSV file; and
 :class:`PtyDevice` serves an emulator on a pty, optionally behind a stable symlink so a client can

@@ -12,8 +12,8 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 
-from ppdw_servo_bridge import maestro
-from ppdw_servo_bridge.mock_device import EventLog, ServoEmulator
+from ppdw_servo_bridge.mock.device import EventLog, ServoEmulator
+from ppdw_servo_bridge.protocols import maestro
 
 ERROR_BIT = {name: bit for bit, name in maestro.ERROR_BITS.items()}
 MINI_SSC_NEUTRAL_US = 1500.0

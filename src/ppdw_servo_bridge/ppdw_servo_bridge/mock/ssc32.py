@@ -11,8 +11,8 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 
-from ppdw_servo_bridge import ssc32
-from ppdw_servo_bridge.mock_device import EventLog, ServoEmulator
+from ppdw_servo_bridge.mock.device import EventLog, ServoEmulator
+from ppdw_servo_bridge.protocols import ssc32
 
 VERSION = "SSC32-V2.50USB"
 MAX_LINE = 256

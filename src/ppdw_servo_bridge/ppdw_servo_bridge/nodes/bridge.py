@@ -6,7 +6,7 @@ read_timeout_s, reconnect_min_s, reconnect_max_s, wait_for_port, joints, and per
 ``<joint>.{channel, center_us, us_per_rad, min_us, max_us, safe_rad, speed_us_s, acceleration}``.
 Subscribes ``joint_commands`` (sensor_msgs/JointState) and ``~/commands``
 (std_msgs/Float64MultiArray, in ``joints`` order); publishes ``joint_states`` and ``diagnostics``;
-serves ``~/stop`` and ``~/start`` (std_srvs/Trigger). All logic lives in bridge_core.BridgeCore.
+serves ``~/stop`` and ``~/start`` (std_srvs/Trigger). All logic lives in bridge.core.BridgeCore.
 """
 
 from __future__ import annotations
@@ -21,18 +21,18 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 
-from ppdw_servo_bridge.bridge_core import BridgeCore, Mode
-from ppdw_servo_bridge.config import (
+from ppdw_servo_bridge.bridge.config import (
     BRIDGE_DEFAULTS,
     DYNAMIC_GLOBALS,
     DYNAMIC_JOINT_KEYS,
     JOINT_DEFAULTS,
     bridge_config,
 )
-from ppdw_servo_bridge.drivers import make_driver
-from ppdw_servo_bridge.logutil import forward_package_logs
-from ppdw_servo_bridge.node_runner import ManagedNode, StartupError, run
-from ppdw_servo_bridge.transport import SerialTransport, TransportError
+from ppdw_servo_bridge.bridge.core import BridgeCore, Mode
+from ppdw_servo_bridge.bridge.drivers import make_driver
+from ppdw_servo_bridge.bridge.logutil import forward_package_logs
+from ppdw_servo_bridge.bridge.transport import SerialTransport, TransportError
+from ppdw_servo_bridge.nodes.node_runner import ManagedNode, StartupError, run
 
 DESCRIPTIONS = {
     "port": "serial device or pyserial URL of the controller",

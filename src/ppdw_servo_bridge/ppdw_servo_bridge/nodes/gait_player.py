@@ -17,10 +17,10 @@ from rclpy.exceptions import ParameterUninitializedException
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
-from ppdw_servo_bridge.config import parse_joint_map
-from ppdw_servo_bridge.gait_source import load_gait
-from ppdw_servo_bridge.node_runner import ManagedNode, StartupError, run
-from ppdw_servo_bridge.playback import Playback
+from ppdw_servo_bridge.bridge.config import parse_joint_map
+from ppdw_servo_bridge.gait.playback import Playback
+from ppdw_servo_bridge.gait.source import load_gait
+from ppdw_servo_bridge.nodes.node_runner import ManagedNode, StartupError, run
 
 
 class GaitPlayerNode(ManagedNode):

@@ -12,10 +12,10 @@ import signal
 import sys
 import threading
 
-from ppdw_servo_bridge.drivers import PROTOCOLS
-from ppdw_servo_bridge.mock_device import EventLog, PtyDevice, ServoEmulator
-from ppdw_servo_bridge.mock_maestro import MaestroEmulator
-from ppdw_servo_bridge.mock_ssc32 import Ssc32Emulator
+from ppdw_servo_bridge.bridge.drivers import PROTOCOLS
+from ppdw_servo_bridge.mock.device import EventLog, PtyDevice, ServoEmulator
+from ppdw_servo_bridge.mock.maestro import MaestroEmulator
+from ppdw_servo_bridge.mock.ssc32 import Ssc32Emulator
 
 
 def build_parser() -> argparse.ArgumentParser:

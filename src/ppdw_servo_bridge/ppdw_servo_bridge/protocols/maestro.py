@@ -1,7 +1,7 @@
 """Pololu Maestro serial protocol (Micro and Mini Maestro): pure encoders and decoders.
 
 Every function maps integers to bytes or bytes to integers and raises ``ValueError`` for a value the
-protocol cannot carry. Nothing here clamps: limits belong to :mod:`ppdw_servo_bridge.calibration`.
+protocol cannot carry. Nothing here clamps: limits belong to :mod:`ppdw_servo_bridge.bridge.calibration`.
 
 Packets are built in the compact protocol (command byte with its top bit set, then 7-bit data
 bytes); :func:`pololu` rewraps one for the Pololu protocol (``0xAA, device, command & 0x7F, ...``)

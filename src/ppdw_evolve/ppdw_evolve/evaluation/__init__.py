@@ -1,0 +1,9 @@
+"""Evaluation backends: a population of genomes in, one result dict per genome out, identical
+whatever the backend or worker count.
+
+* ``backends``: the ``Evaluator`` interface, the ``local`` process pool and the ``dask`` backend.
+* ``ros``: the ``ros`` backend, ``sim`` nodes in the ROS graph driven through the caller's node.
+
+May import: ``ppdw_sim`` (the evaluation function) and ROS message/client libraries; no other
+subpackage of ppdw_evolve.
+"""

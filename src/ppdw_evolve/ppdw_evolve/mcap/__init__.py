@@ -1,0 +1,11 @@
+"""MCAP recording and replay, in the file layout rosbag2 writes.
+
+* ``schema``: ROS 2 message definitions and QoS text as rosbag2 stores them.
+* ``recorder``: writes serialized (CDR) messages into MCAP files (split, compression, crash-safe).
+* ``reader``: reads MCAP files back, including unfinished ones.
+* ``walk_replay``: a walker's simulated walk as TF / JointState / URDF for Foxglove and RViz.
+* ``run_recorder``: what an evolution run records (the evolve node's ``record:=true``).
+
+May import: ``ppdw_sim`` (``run_recorder``) and ROS message libraries; no other subpackage of
+ppdw_evolve.
+"""

@@ -1,0 +1,8 @@
+"""The results store: what survives a crash and what later steps read.
+
+* ``results``: ``ResultsStore``, one SQLite database (WAL) per evolution run, committed per generation.
+* ``export``: the best genome of each seed as a genome JSON file (the format ``sim``, ``evaluate``
+  and the gait player read).
+
+May import: nothing else of ppdw_evolve (``export`` uses ``results``).
+"""
