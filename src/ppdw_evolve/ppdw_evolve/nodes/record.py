@@ -109,7 +109,7 @@ def _hidden(topic: str) -> bool:
 
 
 class RecordNode(Node):
-    """Records topics to MCAP; parameters are described in README_mcap.md."""
+    """Records topics to MCAP; parameters are described in docs/nodes.md."""
 
     def __init__(self) -> None:
         super().__init__("ppdw_record")

@@ -1,6 +1,6 @@
 """``bridge``: joint commands (rad) -> calibrated, clamped servo pulses on a serial controller.
 
-Parameters (see config.py and the README section): port, baud, protocol, device_number, crc,
+Parameters (see bridge/config.py and docs/nodes.md): port, baud, protocol, device_number, crc,
 timeout_s, max_send_rate_hz, state_rate_hz, readback, diagnostics_rate_hz, hardware_timeout_s,
 read_timeout_s, reconnect_min_s, reconnect_max_s, wait_for_port, joints, and per joint
 ``<joint>.{channel, center_us, us_per_rad, min_us, max_us, safe_rad, speed_us_s, acceleration}``.
