@@ -11,6 +11,8 @@ RESULT_KEYS = {
     "distance_m",
     "energy_paper_j",
     "efficiency_paper_j_per_m",
+    "energy_paper_25nm_j",
+    "efficiency_paper_25nm_j_per_m",
     "mechanical_energy_j",
     "cost_of_transport",
     "walking_cycle_s",

@@ -25,6 +25,7 @@ setup(
             "mcap_info = ppdw_evolve.nodes.mcap_info:main",
             "report = ppdw_evolve.nodes.report:main",
             "robustness = ppdw_evolve.nodes.robustness:main",
+            "sensitivity = ppdw_evolve.nodes.sensitivity:main",
         ],
     },
 )

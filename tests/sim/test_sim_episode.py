@@ -249,6 +249,74 @@ def test_paper_energy_is_equation_2_as_documented(spinner_runs):
         )
 
 
+def test_paper_energy_at_25_nm_is_equations_2_and_3_with_the_measured_speeds(spinner_runs):
+    """With tau = 25 N m, equation 2 is 2 pi 25 (integral |dtheta| per cycle) T = 2 pi 25 (4 A) T."""
+    _spec, _inertia, long, short, _f = spinner_runs
+    steady = (long.energy_paper_25nm_j * 12 - short.energy_paper_25nm_j * 4) / 8  # spin-up cancels
+    assert steady == pytest.approx(2 * math.pi * 25.0 * 4 * AMP * CYCLE, rel=0.02)
+    n = long.sim_time_s / CYCLE
+    per_cycle = long.distance_m / n
+    if per_cycle > 0:
+        assert long.efficiency_paper_25nm_j_per_m == pytest.approx(long.energy_paper_25nm_j / per_cycle)
+    else:
+        assert long.efficiency_paper_25nm_j_per_m is None
+
+
+def test_paper_torque_comes_from_the_config():
+    spec, _joint = _spinner(AMP, CYCLE)
+    d = _zero_g(2 * CYCLE).to_dict()
+    d["energy"]["paper_average_torque_nm"] = 50.0
+    a = Episode(spec, _zero_g(2 * CYCLE)).run()
+    b = Episode(spec, config_from_dict(d)).run()
+    assert b.energy_paper_25nm_j == pytest.approx(2 * a.energy_paper_25nm_j, rel=1e-12)
+    assert b.energy_paper_j == a.energy_paper_j
+
+
+def test_effective_inertia_comes_from_the_mass_matrix():
+    """The arm on a 1000 kg base: 1 / (M^-1)_jj is the arm's inertia about the hinge (the base barely moves)."""
+    spec, joint = _spinner(AMP, CYCLE)
+    world = World(spec, PhysicsConfig())
+    try:
+        (inertia,) = world.effective_inertias([world.joint_index[joint.name]])
+    finally:
+        world.close()
+    arm = 1.0 * (0.4**2 + 0.05**2) / 12 + 0.2**2
+    # a free base can only lower it (1 / (M^-1)_jj <= M_jj); by 0.3 % here (the base recoils a little)
+    assert inertia == pytest.approx(arm, rel=1e-2) and inertia < arm
+
+
+def _crawler() -> list[float]:
+    """The first random exp2 genome that drags its trunk on the ground (searched at run time)."""
+    rng = np.random.default_rng(11)
+    config = cfg("exp2_single_actuator", termination__fall_height_ratio=0.1, termination__crawl_contact=True)
+    for _ in range(200):
+        loci = G.random_loci("biped_single_actuator", rng).tolist()
+        if evaluate_loci(config, loci)["terminated"] == "crawled":
+            return loci
+    raise AssertionError("no random genome of 200 touched the ground with its trunk")
+
+
+def test_crawled_when_a_trunk_link_touches_the_ground():
+    loci = _crawler()
+    on = cfg("exp2_single_actuator", termination__fall_height_ratio=0.1, termination__crawl_contact=True)
+    off = cfg("exp2_single_actuator", termination__fall_height_ratio=0.1, termination__crawl_contact=False)
+    spec = decode("biped_single_actuator", loci)
+    touching: list[float] = []
+
+    def frame(t, world, *_):
+        contacts = pb.getContactPoints(world.body, world.plane, physicsClientId=world.client)
+        trunk = {world.link_index[n] for n in spec.trunk_links}
+        if any(p[3] in trunk for p in contacts):
+            touching.append(t)
+
+    r_on = Episode(spec, on).run()
+    r_off = Episode(spec, off).run(on_frame=frame)
+    assert r_on.terminated == "crawled" and r_on.fitness == -1.0
+    assert r_off.terminated != "crawled" and r_off.sim_time_s > r_on.sim_time_s
+    assert touching and touching[0] == pytest.approx(r_on.sim_time_s)  # the first trunk contact ends it
+    assert set(spec.trunk_links) == {"hip", "lower_torso", "upper_torso"}
+
+
 @pytest.mark.timeout(120)
 @pytest.mark.parametrize("body", ["ppdw_quadruped", "ppdw_biped"])
 def test_efficiency_and_cost_of_transport_formulas(body):

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from ppdw_sim.control import Oscillator
 
 from ppdw_evolve.report import data, exp2, paper
 from ppdw_evolve.report import figures as figs
@@ -132,7 +133,7 @@ def _figs67(run: data.RunData, active_run: data.RunData | None, out: Path) -> li
     pairs = [("compliant walker", data.best_compliant(run.walkers), run)]
     active_src = active_run if active_run is not None else run
     pairs.append(("active-only walker", data.best_active(active_src.walkers), active_src))
-    trajs, notes = [], []
+    trajs, used, notes = [], [], []
     for label, w, src in pairs:
         if w is None:
             hint = "" if active_run is not None else " (give an `exp1b_active_only` run with `--active-db`)"
@@ -140,6 +141,7 @@ def _figs67(run: data.RunData, active_run: data.RunData | None, out: Path) -> li
             continue
         name = f"{label} (seed {w.seed}, {w.actuated_type} actuated, fitness {w.fitness:.2f} m)"
         trajs.append(record_trajectory(w.spec, src.config, name))
+        used.append(w)
         notes.append(f"- {label}: seed {w.seed} of `{src.info['config_name']}` ({src.config.duration_s:g} s "
                      f"episodes), {w.status}, fitness {w.fitness:.2f} m.")  # fmt: skip
     if not trajs:
@@ -147,17 +149,22 @@ def _figs67(run: data.RunData, active_run: data.RunData | None, out: Path) -> li
     figs.fig6_angles(trajs, out / "fig6_angles.png")
     figs.fig7_spectra(trajs, out / "fig7_spectra.png")
     rows = []
-    for t in trajs:
+    for t, w in zip(trajs, used, strict=True):
+        controllers = w.spec.controllers
         for joint, x in t.angles_rad.items():
             f, a = spectrum(t.t_s, np.degrees(x))
             at2 = md.fmt(float(a[abs(f - paper.FIG7_KNEE_PEAK_HZ).argmin()])) if len(f) else "-"
             osc = None if not t.cycle_s else 1.0 / t.cycle_s
-            rows.append(
-                [t.label.split(" (")[0], joint, md.fmt(dominant_frequency_hz(t.t_s, x)), md.fmt(osc), at2]
-            )
+            settled = np.degrees(x[t.t_s >= 1.0]) if len(x) else np.zeros(0)
+            swing = md.fmt(float(settled.max() - settled.min()) / 2.0) if len(settled) else "-"
+            kind = "oscillator" if isinstance(controllers.get(joint), Oscillator) else "compliant"
+            rows.append([t.label.split(" (")[0], joint, kind, swing, md.fmt(dominant_frequency_hz(t.t_s, x)),
+                         md.fmt(osc), at2])  # fmt: skip
     head6 = [
         "walker",
         "joint",
+        "joint is",
+        "swing after 1 s (deg, half peak-to-peak)",
         "dominant frequency (Hz)",
         "oscillator frequency 1/T (Hz)",
         "DFT amplitude at 2 Hz (deg)",

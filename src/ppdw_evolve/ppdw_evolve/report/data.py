@@ -159,6 +159,14 @@ def energy_episode_kj(result: dict) -> float | None:
     return float(e) * float(t) / float(cycle) / 1000.0
 
 
+def energy_episode_25nm_kj(result: dict) -> float | None:
+    """Equation 2 with tau = 25 N m (Table 6's "average torque 25 Nm") summed over the episode (kJ)."""
+    e, t, cycle = result.get("energy_paper_25nm_j"), result.get("sim_time_s"), result.get("walking_cycle_s")
+    if e is None or t is None or not cycle:
+        return None
+    return float(e) * float(t) / float(cycle) / 1000.0
+
+
 def finite(x: object) -> float | None:
     return float(x) if isinstance(x, (int, float)) and math.isfinite(float(x)) else None
 
@@ -247,6 +255,7 @@ def table6_rows(walkers: Sequence[Walker], top: int) -> list[dict]:
                 "cycle_s": finite(r.get("walking_cycle_s")),
                 "angular_velocity_rad_s": finite(r.get("angular_velocity_rad_s")),
                 "efficiency_j_per_m": finite(r.get("efficiency_paper_j_per_m")),
+                "efficiency_25nm_j_per_m": finite(r.get("efficiency_paper_25nm_j_per_m")),
                 "cost_of_transport": finite(r.get("cost_of_transport")),
                 "actuated_sets": list(w.spec.actuated_sets),
                 "actuated_dofs": len(paper_types(w.spec.actuated_sets)),

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 from ppdw_sim.genome import SINGLE_ACTUATOR_CHOICES
 
 from ppdw_evolve.report import paper
-from ppdw_evolve.report.data import Walker, energy_episode_kj, finite
+from ppdw_evolve.report.data import Walker, energy_episode_25nm_kj, energy_episode_kj, finite
 
 
 def single_actuator_type(w: Walker) -> str:
@@ -20,7 +20,8 @@ def table10(walkers: Sequence[Walker]) -> dict[str, dict]:
     """Table 10 per actuated type: seed count and the best (highest-fitness) walker's numbers.
 
     ``distance_m`` / ``energy_kj`` are that walker's (energy: equation 2 summed over its episode);
-    ``efficiency_kj_per_m`` = energy_kj / distance_m (equals efficiency_paper_j_per_m / 1000).
+    ``efficiency_kj_per_m`` = energy_kj / distance_m (equals efficiency_paper_j_per_m / 1000);
+    ``energy_25nm_kj`` / ``efficiency_25nm_kj_per_m``: the same with the paper's assumed 25 N m torque.
     Exploits (``Walker.exploit``) are counted in ``seeds`` and ``exploits`` but never chosen as the best.
     """
     out: dict[str, dict] = {}
@@ -28,15 +29,19 @@ def table10(walkers: Sequence[Walker]) -> dict[str, dict]:
         group = [w for w in walkers if single_actuator_type(w) == t]
         row: dict = {"seeds": len(group), "walked": sum(w.plausible_walker for w in group),
                      "exploits": [w.seed for w in group if w.exploit], "seed": None,
-                     "distance_m": None, "fell": None, "energy_kj": None, "efficiency_kj_per_m": None}  # fmt: skip
+                     "distance_m": None, "fell": None, "energy_kj": None, "efficiency_kj_per_m": None,
+                     "energy_25nm_kj": None, "efficiency_25nm_kj_per_m": None}  # fmt: skip
         pool = [w for w in group if not w.exploit]
         if pool:
             best = max(pool, key=lambda w: (w.fitness, finite(w.result.get("distance_m")) or -math.inf))
             d = finite(best.result.get("distance_m"))
             e = energy_episode_kj(best.result)
-            row.update(seed=best.seed, distance_m=d, fell=not best.walked, energy_kj=e)
+            e25 = energy_episode_25nm_kj(best.result)
+            row.update(seed=best.seed, distance_m=d, fell=not best.walked, energy_kj=e, energy_25nm_kj=e25)
             if best.walked and e is not None and d is not None and d > 0:
                 row["efficiency_kj_per_m"] = e / d
+            if best.walked and e25 is not None and d is not None and d > 0:
+                row["efficiency_25nm_kj_per_m"] = e25 / d
         out[t] = row
     return out
 

@@ -45,11 +45,13 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
 def table6_ours(rows: Sequence[dict]) -> str:
     """Our Table 6 (rows of :func:`data.table6_rows`)."""
     head = ["rank", "seed", "gen", "distance (m)", "cycle (s)", "angular velocity (rad/s)",
-            "efficiency (J/m, eq. 3)", "cost of transport", "actuated sets", "actuated DOFs", "status"]  # fmt: skip
+            "efficiency (J/m, eq. 3)", "efficiency at 25 N m (J/m)", "cost of transport", "actuated sets",
+            "actuated DOFs", "status"]  # fmt: skip
     out = []
     for i, r in enumerate(rows, 1):
         out.append([i, r["seed"], r["generation"], fmt(r["distance_m"]), fmt(r["cycle_s"]),
-                    fmt(r["angular_velocity_rad_s"]), fmt(r["efficiency_j_per_m"], 1), fmt(r["cost_of_transport"], 3),
+                    fmt(r["angular_velocity_rad_s"]), fmt(r["efficiency_j_per_m"], 1),
+                    fmt(r.get("efficiency_25nm_j_per_m"), 1), fmt(r["cost_of_transport"], 3),
                     "+".join(r["actuated_sets"]) or "none", r["actuated_dofs"], r["status"]])  # fmt: skip
     return table(head, out)
 
@@ -61,7 +63,7 @@ def table6_paper() -> str:
         "distance (m, 10 s)",
         "cycle (s)",
         "angular velocity (rad/s)",
-        "efficiency (J/m)",
+        "efficiency (J/m, at 25 N m)",
         "actuated DOFs",
     ]
     return table(
@@ -94,7 +96,8 @@ def table8_details(details: Sequence[dict]) -> str:
 def table10(ours: dict[str, dict], duration_s: float) -> str:
     """Table 10: per actuated type, ours beside the paper's."""
     head = ["actuated joint", "seeds (ours)", "seeds (paper, of 100)", "best seed", f"max distance (m, {duration_s:g} s)",
-            "paper (m, 6 s)", "energy (kJ, episode)", "paper (kJ, 6 s)", "efficiency (kJ/m)", "paper (kJ/m)"]  # fmt: skip
+            "paper (m, 6 s)", "energy (kJ, episode)", "energy at 25 N m (kJ)", "paper (kJ, 6 s)", "efficiency (kJ/m)",
+            "efficiency at 25 N m (kJ/m)", "paper (kJ/m)"]  # fmt: skip
     rows = []
     for t in paper.TABLE10_TYPES:
         r, p = ours[t], paper.TABLE10[t]
@@ -102,7 +105,8 @@ def table10(ours: dict[str, dict], duration_s: float) -> str:
         pdist = fmt(p["distance_m"]) + (" (fall)" if p["fell"] else "")
         ex = f", exploit: seed {', '.join(map(str, r['exploits']))}" if r["exploits"] else ""
         rows.append([t, f"{r['seeds']} ({r['walked']} completed{ex})", p["seeds"], fmt(r["seed"]), dist, pdist,
-                     fmt(r["energy_kj"], 1), fmt(p["energy_kj"], 0), fmt(r["efficiency_kj_per_m"], 1),
+                     fmt(r["energy_kj"], 1), fmt(r.get("energy_25nm_kj"), 1), fmt(p["energy_kj"], 0),
+                     fmt(r["efficiency_kj_per_m"], 1), fmt(r.get("efficiency_25nm_kj_per_m"), 1),
                      fmt(p["efficiency_kj_per_m"], 1)])  # fmt: skip
     return table(head, rows)
 
