@@ -35,14 +35,36 @@ test: build
 	$(SETUP) && $(VPY) -m pytest -q tests
 
 EVOLVE := ros_ws/install/ppdw_evolve/lib/ppdw_evolve
-REPLICATE_DB := results/replicate_exp2.sqlite
+REPLICATE_EXP1_DB := results/replicate_exp1.sqlite
+REPLICATE_EXP2_DB := results/replicate_exp2.sqlite
+SENSITIVITY := fall090 fall050 fall010 fall010_crawl fall010_crawl_tau50 fall010_crawl_tau25 fall010_crawl_kp1
 
-# The affordable replication of the paper's second experiment (~30-40 min on 2 cores), then its
-# report. Interrupted? Run it again: it resumes from the last committed generation.
-replicate: build
+.PHONY: replicate-exp1 replicate-exp2 sensitivity
+
+# The affordable replications of the paper's two experiments through the ROS graph (2 sim nodes),
+# then their reports. Interrupted? Run the same target again: it resumes from the last committed
+# generation. exp1 ~40-60 min, exp2 ~30-50 min on 2 cores.
+replicate-exp1: build
+	$(SETUP) && $(EVOLVE)/evolve --ros-args -p config:=configs/replicate_exp1.yaml -p workers:=2 \
+	  -p db:=$(REPLICATE_EXP1_DB) $(if $(wildcard $(REPLICATE_EXP1_DB)),-p resume:=true) && \
+	  $(EVOLVE)/report --db $(REPLICATE_EXP1_DB) --out reports/replicate_exp1 --workers 2
+
+replicate-exp2: build
 	$(SETUP) && $(EVOLVE)/evolve --ros-args -p config:=configs/replicate_exp2.yaml -p workers:=2 \
-	  -p db:=$(REPLICATE_DB) $(if $(wildcard $(REPLICATE_DB)),-p resume:=true) && \
-	  $(EVOLVE)/report --db $(REPLICATE_DB) --out reports/replicate_exp2 --workers 2
+	  -p db:=$(REPLICATE_EXP2_DB) $(if $(wildcard $(REPLICATE_EXP2_DB)),-p resume:=true) && \
+	  $(EVOLVE)/report --db $(REPLICATE_EXP2_DB) --out reports/replicate_exp2 --workers 2
+
+replicate: replicate-exp2
+
+# The model-choice study (docs/replication/sensitivity.md): exp2 at reduced scale per setting in
+# configs/sensitivity/, local backend, resumable; then its tables.
+sensitivity: build
+	$(SETUP) && for s in $(SENSITIVITY); do db=results/sensitivity/$$s.sqlite; \
+	  $(EVOLVE)/evolve --ros-args -p config:=configs/sensitivity/$$s.yaml -p backend:=local -p workers:=2 \
+	    -p db:=$$db -p export_dir:=results/sensitivity/$${s}_best $$( [ -f $$db ] && echo -p resume:=true ) \
+	    || exit 1; done && \
+	  $(EVOLVE)/sensitivity $(foreach s,$(SENSITIVITY),--db results/sensitivity/$(s).sqlite) --workers 2 \
+	    --out reports/sensitivity/tables.md
 
 bench: build
 	$(SETUP) && for b in bench/bench_*.py; do $(VPY) $$b || exit 1; done

@@ -45,6 +45,8 @@ from ppdw_sim.joint_model import CompliantJoints
 from ppdw_sim.physics import World
 
 FrameCallback = Callable[[float, "World", np.ndarray, np.ndarray, np.ndarray], None]
+"""on_frame(t_s, world, q rad, dq rad/s, effort N m): effort is the torque each joint's controller
+applied during the last step (motor torque, plus the explicit spring torque of compliant joints)."""
 
 
 @dataclass
@@ -168,7 +170,10 @@ class Episode:
                 terminated = "unstable"
                 break
             if on_frame and k % frame_every == 0:
-                on_frame(t_next, world, np.array(q), np.array(dq), np.array([s[3] for s in states]))
+                effort = np.array([s[3] for s in states])  # motor torques; + the explicit spring torques
+                for p, tau_spring in zip(comp_pos, torques if comp_idx else (), strict=False):
+                    effort[p] += tau_spring
+                on_frame(t_next, world, np.array(q), np.array(dq), effort)
             if com_z < fall_z:
                 terminated = "fell"
                 break

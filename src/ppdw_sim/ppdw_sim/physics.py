@@ -1,7 +1,9 @@
 """The pybullet world of section 2.1: ground, contacts, one walker, and stepping.
 
-A fresh DIRECT-mode client per episode keeps every evaluation independent of what ran before
-(bit-identical results in any process and any order). Ground contact is a spring-damper
+Every episode starts from an empty world (resetSimulation, then every engine parameter set again),
+so an evaluation is independent of what ran before: bit-identical results in any process and any
+order. DIRECT clients are reused from a small per-process pool: connecting, and building the
+first ground plane in a new client, cost ~25 ms each (as much as 100 steps of a walker). Ground contact is a spring-damper
 (contactStiffness / contactDamping on plane and walker links), friction 1.0, gravity 9.8, and
 time step 0.01 s, as configured.
 """
@@ -48,13 +50,38 @@ def apply_compliant(
     )
 
 
+_POOL_SIZE = 4
+_idle_clients: list[int] = []
+
+
+def _acquire_client() -> int:
+    """A connected DIRECT client: an idle one from the pool, else a new connection."""
+    while _idle_clients:
+        client = _idle_clients.pop()
+        if pb.isConnected(physicsClientId=client):
+            return client
+    return pb.connect(pb.DIRECT)
+
+
+def _release_client(client: int) -> None:
+    """Empty the client's world and keep it for the next World (disconnect beyond the pool size)."""
+    try:
+        if len(_idle_clients) < _POOL_SIZE:
+            pb.resetSimulation(physicsClientId=client)
+            _idle_clients.append(client)
+        else:
+            pb.disconnect(physicsClientId=client)
+    except pb.error:
+        pass
+
+
 class World:
     """One pybullet client holding the ground and one walker; close() releases it."""
 
     def __init__(self, spec: WalkerSpec, physics: PhysicsConfig, renderable: bool = False) -> None:
         self.spec = spec
         self.physics = physics
-        self.client = pb.connect(pb.DIRECT)
+        self.client = _acquire_client()
         try:
             self._build(renderable)
         except Exception:
@@ -186,10 +213,7 @@ class World:
         return np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
 
     def close(self) -> None:
-        """Disconnect the client (idempotent)."""
+        """Release the client (idempotent): its world is emptied and the client pooled."""
         if self.client is not None and self.client >= 0:
-            try:
-                pb.disconnect(physicsClientId=self.client)
-            except pb.error:
-                pass
+            _release_client(self.client)
         self.client = -1
