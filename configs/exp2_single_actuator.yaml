@@ -13,7 +13,8 @@ physics:
   contact_damping_n_s_m: 3000.0
   oscillator_torque_limit_nm: 100.0
 termination:
-  fall_height_ratio: 0.9
+  fall_height_ratio: 0.1  # "drops 90% below the initial height" (docs/replication/sensitivity.md)
+  crawl_contact: true  # ... and no crawling: a trunk link touching the ground ends the episode
   stuck_distance_m: 0.005
   stuck_window_s: 1.0
 ga:

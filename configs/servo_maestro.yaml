@@ -1,6 +1,6 @@
 # ppdw_servo_bridge: the one-motor (torso-actuated) bottle walker on a Pololu Maestro.
 #   bridge --ros-args --params-file configs/servo_maestro.yaml [-p port:=/dev/ttyACM0]
-# Calibrate center_us and us_per_rad for your servo first (README: "Wiring and calibration").
+# Calibrate center_us and us_per_rad for your servo first (docs/servo.md: "Wiring and calibration").
 bridge:
   ros__parameters:
     port: /dev/ttyACM0          # Maestro Command Port in "USB Dual Port" mode (any pyserial URL works)

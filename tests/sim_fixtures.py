@@ -22,8 +22,20 @@ RESULT_KEYS = {
     "sim_time_s",
 }
 
-# A ppdw_quadruped genome that walks forward for the whole 10 s episode (found by a random search).
+# A ppdw_quadruped and a ppdw_biped genome that walk forward for the whole 10 s episode under their
+# configs (found by a random search; re-found when the model or the termination rules change).
 PPDW_QUAD_WALKER = [0.68, -0.48, -0.79, -0.41, -0.17, 0.63, -0.1, -0.82, -0.33, 0.2]
+PPDW_BIPED_WALKER = [0.25, -0.28, -0.75, 0.43, -0.45, 0.51, -0.36, 0.69, -0.03, -0.64]
+
+# A biped_active genome (exp1b_active_only) whose episode lasts 4.6 s before it crawls: long
+# enough for any nondeterminism to show.
+ACTIVE_GENOME = [
+    float(x)
+    for x in (
+        "-0.56 -0.97 -0.08 0.1 -0.7 0.14 -0.44 -0.69 0.48 -0.09 -0.25 0.89 -0.32 0.71 -0.54 0.25 0.06 -0.67 "
+        "1.0 0.94 -0.67 -0.29 0.69 -0.81 0.55 -0.41 0.2 0.0 0.09 -0.43 0.04 0.05 -0.8 0.46 0.14"
+    ).split()
+]
 
 
 def named_loci(body, exact=None, suffix=None, default=0.0):

@@ -197,6 +197,17 @@ def test_bad_parameters_refused(tmp_path, extra, needle):
     assert "Traceback" not in proc.stderr
 
 
+def committed(db) -> bool:
+    """True once seed 0 has a committed generation in the database (False while it does not exist)."""
+    if not db.exists():
+        return False
+    try:
+        with ResultsStore.open_readonly(db) as store:
+            return store.last_generation(0) is not None
+    except Exception:  # not initialised yet
+        return False
+
+
 @pytest.mark.timeout(120)
 def test_sigint_stops_sims_and_keeps_committed(tmp_path):
     db = tmp_path / "run.sqlite"
@@ -205,7 +216,8 @@ def test_sigint_stops_sims_and_keeps_committed(tmp_path):
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not sim_processes():
         time.sleep(0.1)
-    time.sleep(3.0)
+    while time.monotonic() < deadline and not committed(db):  # a loaded machine may take a while
+        time.sleep(0.2)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == 130, err

@@ -63,7 +63,7 @@ def test_evaluate_variant_matches_the_stored_result(tiny_db):
     up = dict(config, physics=dict(config["physics"], slope_rad=math.radians(2)))
     r = evaluate_variant(up, best["loci"])
     assert set(r) == {"distance_m", "fitness", "terminated", "sim_time_s"}
-    assert r["terminated"] in (None, "fell", "stuck", "unstable")
+    assert r["terminated"] in (None, "fell", "crawled", "stuck", "unstable")
     stock = evaluate_loci(config, best["loci"])
     assert stock["fitness"] == nominal["fitness"]
 

@@ -164,7 +164,7 @@ def test_active_only_biped_with_zero_amplitude_holds_its_pose():
 def test_limp_biped_falls(pitch):
     loci = named_loci("biped", suffix=LIMP, exact={"thigh.pitch": pitch})
     r = Episode(decode("biped", loci), config("biped")).run()
-    assert r.terminated == "fell", r
+    assert r.terminated in ("fell", "crawled"), r  # collapsing, the trunk usually touches first
     assert r.fitness == -1.0
     assert r.sim_time_s < 3.0
 

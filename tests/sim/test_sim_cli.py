@@ -14,18 +14,10 @@ from conftest import REPO, executable
 from ppdw_sim.config import load_config
 from ppdw_sim.evaluate import evaluate_loci
 from ppdw_sim.genome import genome_length
-from sim_fixtures import PPDW_QUAD_WALKER, RESULT_KEYS
+from sim_fixtures import ACTIVE_GENOME, PPDW_BIPED_WALKER, PPDW_QUAD_WALKER, RESULT_KEYS
 
 pytestmark = pytest.mark.timeout(120)
 
-PPDW_BIPED_WALKER = [0.18, -0.16, -0.29, 0.86, -0.24, -0.45, 0.76, -0.88, -0.12, -0.38]
-ACTIVE_GENOME = [
-    float(x)
-    for x in (
-        "0.7 0.28 0.02 -0.46 -0.39 -0.92 -0.85 -0.97 -0.65 0.63 0.3 0.83 0.01 0.21 0.95 0.46 0.27 "
-        "0.09 0.12 0.87 -0.45 0.63 0.34 -1.0 -0.21 0.72 0.11 -0.94 0.53 0.46 0.7 -0.65 -0.83 0.73 -0.96"
-    ).split()
-]
 QUAD_CFG = str(REPO / "configs" / "ppdw_quadruped.yaml")
 ACTIVE_CFG = str(REPO / "configs" / "exp1b_active_only.yaml")
 
@@ -60,7 +52,7 @@ def test_json_has_every_result_key_plus_loci_and_config():
     assert rec["config"] == QUAD_CFG
     assert len(rec["loci"]) == genome_length("ppdw_quadruped")
     assert all(-1 <= x <= 1 for x in rec["loci"])
-    assert rec["terminated"] in (None, "fell", "stuck", "unstable")
+    assert rec["terminated"] in (None, "fell", "crawled", "stuck", "unstable")
     assert isinstance(rec["actuated_joints"], list) and rec["actuated_joints"] == ["torso"]
     again = evaluate_json("--config", QUAD_CFG, "--random-seed", "3")
     assert again == rec

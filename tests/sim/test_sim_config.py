@@ -59,8 +59,10 @@ def test_paper_experiment_configs_use_the_paper_settings(name):
     assert c.physics.friction == 1.0
     assert c.physics.contact_stiffness_n_m == 5000.0
     assert c.physics.contact_damping_n_s_m == 3000.0
-    # section 2.2: 90 % COG height, 0.005 m foot motion, fitness -1.0, 6 to 10 s
-    assert c.termination.fall_height_ratio == 0.9
+    # section 2.2: COG "drops 90% below the initial height" (our reading: below 10 % of it) and no
+    # crawling (a trunk link on the ground), 0.005 m foot motion, fitness -1.0, 6 to 10 s
+    assert c.termination.fall_height_ratio == 0.1
+    assert c.termination.crawl_contact is True
     assert c.termination.stuck_distance_m == 0.005
     assert c.termination.fitness_on_termination == -1.0
     assert 6.0 <= c.duration_s <= 10.0

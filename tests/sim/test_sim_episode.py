@@ -18,20 +18,13 @@ from ppdw_sim.episode import Episode
 from ppdw_sim.evaluate import evaluate_loci
 from ppdw_sim.families import decode
 from ppdw_sim.physics import World
-from sim_fixtures import PPDW_QUAD_WALKER, RESULT_KEYS, named_loci
+from sim_fixtures import ACTIVE_GENOME, PPDW_QUAD_WALKER, RESULT_KEYS, named_loci
 
 from ppdw_sim import genome as G
 
 pytestmark = pytest.mark.timeout(120)
 
 REPO = Path(__file__).resolve().parents[2]
-ACTIVE_GENOME = [
-    float(x)
-    for x in (
-        "0.7 0.28 0.02 -0.46 -0.39 -0.92 -0.85 -0.97 -0.65 0.63 0.3 0.83 0.01 0.21 0.95 0.46 0.27 "
-        "0.09 0.12 0.87 -0.45 0.63 0.34 -1.0 -0.21 0.72 0.11 -0.94 0.53 0.46 0.7 -0.65 -0.83 0.73 -0.96"
-    ).split()
-]  # biped_active, falls after ~6 s
 
 
 def cfg(name: str, **top):
@@ -54,7 +47,7 @@ RIGID_PPDW = named_loci(
 
 
 def test_fell_when_the_cog_drops_below_the_configured_ratio():
-    config = cfg("exp1_biped")
+    config = cfg("exp1_biped", termination__fall_height_ratio=0.9, termination__crawl_contact=False)
     heights = []
     r = Episode(decode("biped", LIMP_BIPED), config).run(
         on_frame=lambda t, world, q, dq, tau: heights.append(float(world.com()[2]))
@@ -65,7 +58,8 @@ def test_fell_when_the_cog_drops_below_the_configured_ratio():
     assert heights[-1] < 0.9 * z0, "terminated before the COG dropped below 90 %"
     assert min(heights[:-1]) >= 0.9 * z0, "should have terminated earlier"
     assert r.sim_time_s == pytest.approx((len(heights) - 1) * config.physics.timestep_s)
-    later = Episode(decode("biped", LIMP_BIPED), cfg("exp1_biped", termination__fall_height_ratio=0.5)).run()
+    half = cfg("exp1_biped", termination__fall_height_ratio=0.5, termination__crawl_contact=False)
+    later = Episode(decode("biped", LIMP_BIPED), half).run()
     assert later.terminated == "fell" and later.sim_time_s > r.sim_time_s
 
 
@@ -167,7 +161,7 @@ def test_fitness_is_forward_cog_distance_when_not_terminated(body):
 def test_fitness_is_minus_one_on_termination(loci):
     body = "biped" if len(loci) == G.genome_length("biped") else "ppdw_biped"
     r = evaluate_loci(cfg("exp1_biped" if body == "biped" else "ppdw_biped"), loci)
-    assert r["terminated"] in ("fell", "stuck")
+    assert r["terminated"] in ("fell", "crawled", "stuck")
     assert r["fitness"] == -1.0
     assert r["distance_m"] != -1.0
 

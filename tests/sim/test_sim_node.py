@@ -27,10 +27,9 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
+from sim_fixtures import PPDW_BIPED_WALKER, PPDW_QUAD_WALKER
 from std_msgs.msg import String
 
-PPDW_QUAD_WALKER = [0.68, -0.48, -0.79, -0.41, -0.17, 0.63, -0.1, -0.82, -0.33, 0.2]  # no termination
-PPDW_BIPED_WALKER = [0.18, -0.16, -0.29, 0.86, -0.24, -0.45, 0.76, -0.88, -0.12, -0.38]
 WAIT_S = 60.0  # generous upper bound for anything to arrive; never an assertion on timing
 
 pytestmark = pytest.mark.timeout(180)

@@ -41,8 +41,8 @@ class PhysicsConfig:
 class TerminationConfig:
     """Section 2.2(ii): fall and stuck terminations, both giving fitness -1.0."""
 
-    fall_height_ratio: float = 0.9  # fell when COG height < ratio * initial COG height
-    crawl_contact: bool = False  # "crawled" when a trunk link (torso/hip, not a leg) touches ground
+    fall_height_ratio: float = 0.1  # fell when COG height < ratio * initial COG height ("drops 90%")
+    crawl_contact: bool = True  # "crawled" when a trunk link (torso/hip, not a leg) touches ground
     stuck_distance_m: float = 0.005  # stuck when no foot moves more than this ...
     stuck_window_s: float = 1.0  # ... within one such window (consecutive, non-overlapping)
     fitness_on_termination: float = -1.0
