@@ -3,19 +3,12 @@
 # physics, terminations, crossover/mutation rates), only at a smaller GA scale.
 #
 # Scale: 30 seeds x 40 generations x 50 genomes = 60,000 episodes (the paper: 100 x 100 x 100 =
-# 1,000,000), ~30 minutes with 2 local workers on 2 otherwise idle cores.
-# Measured on this machine: a random exp2 genome falls within ~0.3 s of simulated time and costs
-# ~0.026 s of CPU; an episode that lasts the full 6 s ~0.1 s. With 2 local workers a run goes at
-# ~35-40 episodes/s on idle cores (a 16-seed trial: 32,000 episodes in 904 s); this config's
-# 60,000 episodes took 1,961 s (32.7 min) through the ROS backend (`make replicate`, 2 sim nodes).
-# Why this split: only ~0.7% of random genomes survive the 6 s (14 of 2,000 sampled) and every
-# other one scores -1, so the GA has no gradient until a survivor appears; while all tie at -1 the
-# kept half never changes and only the ~25 mutated copies per generation are new. With 50 genomes a
-# seed expects its first survivor after ~5-10 generations, leaving ~30 generations to improve it
-# (in the 16-seed run 14 seeds found a walker). Seeds are what Table 10 and Fig. 12 count, so they
-# get the budget: 30 seeds (the paper's first experiment's number) give per-type counts a
-# resolution of 1/30 (the paper's: 1/100). Generations were cut rather than population: a smaller
-# population makes the search before the first survivor slower (fewer new genomes a generation).
+# 1,000,000). Seeds are what Table 10 and Fig. 12 count, so they get the budget (a per-type count
+# resolution of 1/30, the paper's 1/100); generations were cut rather than population, since a
+# smaller population slows the search before the first survivor. Terminations as the sensitivity
+# study chose (docs/replication/sensitivity.md): the COG dropping by 90 % or a trunk link on the
+# ground. Measured with this model: ~14 episodes/s with 2 local workers (the 8-seed study runs),
+# so ~70-80 min on 2 cores through the ROS graph (`make replicate-exp2`, resumable).
 name: replicate_exp2
 description: "Replication of exp2 (single actuator): 30 seeds x 40 generations x 50 genomes, 6 s"
 body: biped_single_actuator
