@@ -13,7 +13,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+import pybullet as pb
+from ppdw_sim.body import WalkerSpec
 from ppdw_sim.config import ExperimentConfig
+from ppdw_sim.episode import Episode
 from ppdw_sim.evaluate import evaluate_loci
 from ppdw_sim.families import decode
 from ppdw_sim.genome import SINGLE_ACTUATOR_CHOICES, random_loci
@@ -56,6 +59,21 @@ def random_completion(config: ExperimentConfig, n: int, seed: int) -> RandomComp
     return out
 
 
+def trunk_contact_share(spec: WalkerSpec, config: ExperimentConfig) -> float:
+    """Share of the episode's steps (re-simulated under config) in which a trunk link touches the ground."""
+    touching: list[bool] = []
+    trunk: set[int] = set()
+
+    def frame(_t, world, *_rest) -> None:
+        if not trunk:
+            trunk.update(world.link_index[name] for name in spec.trunk_links)
+        contacts = pb.getContactPoints(world.body, world.plane, physicsClientId=world.client)
+        touching.append(any(p[3] in trunk for p in contacts))
+
+    Episode(spec, config).run(on_frame=frame)
+    return sum(touching) / len(touching) if touching else 0.0
+
+
 @dataclass
 class SettingSummary:
     """One setting's evolution results (best walker per seed)."""
@@ -68,6 +86,7 @@ class SettingSummary:
     best_distance: dict[str, float | None]  # best completed (plausible) distance per type (m)
     classes: Counter  # Table 8 classes of the completed best walkers' compliant joint sets
     mean_best_m: float | None
+    crawlers: int = 0  # completed best walkers whose trunk touches the ground in > 10 % of the steps
 
     @property
     def free_or_suspension_share(self) -> float | None:
@@ -81,12 +100,16 @@ class SettingSummary:
         return self.best_types["torso"] / self.seeds if self.seeds else 0.0
 
 
-def summarize(run: RunData) -> SettingSummary:
-    """A setting's summary from its (single-actuator) run."""
+CRAWL_SHARE = 0.1
+
+
+def summarize(run: RunData, check_crawling: bool = True) -> SettingSummary:
+    """A setting's summary from its (single-actuator) run; check_crawling re-simulates the best walkers."""
     types: Counter = Counter()
     completed: Counter = Counter()
     classes: Counter = Counter()
     best: dict[str, float | None] = {t: None for t in TYPES}
+    crawlers = 0
     for w in run.walkers:
         t = single_actuator_type(w)
         types[t] += 1
@@ -97,6 +120,8 @@ def summarize(run: RunData) -> SettingSummary:
                 best[t] = d
             for c in compliant_sets(w.spec).values():
                 classes[classify_compliance(c.elasticity, c.viscosity)] += 1
+            if check_crawling and trunk_contact_share(w.spec, run.config) > CRAWL_SHARE:
+                crawlers += 1
     fits = [w.fitness for w in run.walkers]
     return SettingSummary(
         name=run.config.name,
@@ -107,6 +132,7 @@ def summarize(run: RunData) -> SettingSummary:
         best_distance=best,
         classes=classes,
         mean_best_m=float(np.mean(fits)) if fits else None,
+        crawlers=crawlers,
     )
 
 
@@ -136,9 +162,12 @@ def markdown_tables(
         "",
         "### Evolution: best walker of each seed",
         "",
+        f"'completed': best walkers that ran the whole episode; 'trunk on the ground': of those, how many drag "
+        f"a trunk link (torso / hip) on the ground in more than {100 * CRAWL_SHARE:.0f} % of their steps (re-simulated).",
+        "",
         "| setting | seeds | best type: " + " / ".join(TYPES) + " | completed | best distance (m): "
-        + " / ".join(TYPES) + " | mean best fitness (m) | Table 8 free / susp. / fixed | free+susp. |",
-        "|---|---|---|---|---|---|---|---|",
+        + " / ".join(TYPES) + " | mean best fitness (m) | trunk on the ground | Table 8 free / susp. / fixed | free+susp. |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]  # fmt: skip
     for s in summaries:
         types = " / ".join(str(s.best_types[t]) for t in TYPES)
@@ -147,7 +176,7 @@ def markdown_tables(
         cls = " / ".join(str(s.classes[c]) for c in ("free", "suspension", "fixed"))
         share = s.free_or_suspension_share
         lines.append(
-            f"| {s.name} | {s.seeds} | {types} | {done} | {dist} | {_f(s.mean_best_m)} | {cls} | "
+            f"| {s.name} | {s.seeds} | {types} | {done} | {dist} | {_f(s.mean_best_m)} | {s.crawlers}/{done} | {cls} | "
             f"{'-' if share is None else f'{100 * share:.0f} %'} |"
         )
     return "\n".join(lines) + "\n"
