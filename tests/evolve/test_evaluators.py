@@ -109,3 +109,14 @@ def test_bad_arguments_are_refused():
         make_evaluator("ros2", CONFIG, fake_eval)
     with pytest.raises(ValueError, match=r"genomes must be 2-D.*\(6,\)"):
         LocalEvaluator(CONFIG, fake_eval).evaluate(np.zeros(6))
+
+
+def test_sim_nodes_another_evolve_started_are_not_ours():
+    """Two runs on one machine: each uses only its own autostarted sims (and any external ones)."""
+    from ppdw_evolve.evaluation.ros import started_by_another_evolve
+
+    assert started_by_another_evolve("/ppdw_eval_123_0/sim", own_pid=456)
+    assert not started_by_another_evolve("/ppdw_eval_456_1/sim", own_pid=456)
+    assert not started_by_another_evolve("/w0/sim", own_pid=456)
+    assert not started_by_another_evolve("/sim", own_pid=456)
+    assert not started_by_another_evolve("/ppdw_eval_x_0/sim", own_pid=456)

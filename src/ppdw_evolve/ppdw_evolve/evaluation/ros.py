@@ -1,8 +1,10 @@
 """The `ros` backend: genomes go to `sim` nodes as their `genome` parameter, results come back on
 each node's `~/result`.
 
-Nodes named `sim` already in the graph are used; with none, `workers` installed `sim` executables
-are started, each in its own namespace, and stopped on close (they also get SIGTERM if this process
+Nodes named `sim` already in the graph are used, except the ones another evolve process started
+for itself (namespace ``/ppdw_eval_<its pid>_<i>``: two runs on one machine never share nodes);
+with none, `workers` installed `sim` executables are started, each in its own namespace, and
+stopped on close (they also get SIGTERM if this process
 dies, through PR_SET_PDEATHSIG). Only idle nodes get work. A node that disappears or passes
 `episode_timeout_s` has its genome re-queued on another node; a genome a node refuses for any
 reason other than "busy" raises :class:`EvaluationError` with that reason.
@@ -57,6 +59,18 @@ def sim_executable() -> Path:
     if not path.exists():
         raise EvaluationError(f"{path} missing: build the workspace")
     return path
+
+
+SPAWN_PREFIX = "ppdw_eval_"
+
+
+def started_by_another_evolve(fqn: str, own_pid: int | None = None) -> bool:
+    """True for a sim node another evolve process started for itself (/ppdw_eval_<pid>_<i>/sim)."""
+    first = fqn.strip("/").split("/")[0]
+    if not first.startswith(SPAWN_PREFIX):
+        return False
+    pid = first[len(SPAWN_PREFIX) :].split("_")[0]
+    return pid.isdigit() and int(pid) != (os.getpid() if own_pid is None else own_pid)
 
 
 @dataclass
@@ -114,7 +128,7 @@ class RosEvaluator(Evaluator):
             names = sorted(
                 (ns.rstrip("/") + "/" + name)
                 for name, ns in self.node.get_node_names_and_namespaces()
-                if name == "sim"
+                if name == "sim" and not started_by_another_evolve(ns.rstrip("/") + "/" + name)
             )
             if names and deadline - time.monotonic() > 0.5:
                 deadline = time.monotonic() + 0.5
@@ -124,7 +138,7 @@ class RosEvaluator(Evaluator):
 
     def _spawn(self, n: int) -> dict[str, subprocess.Popen]:
         exe = sim_executable()
-        tag = f"ppdw_eval_{os.getpid()}"
+        tag = f"{SPAWN_PREFIX}{os.getpid()}"
         out: dict[str, subprocess.Popen] = {}
         for i in range(n):
             ns = f"/{tag}_{i}"
@@ -230,7 +244,8 @@ class RosEvaluator(Evaluator):
         graph = self.node.get_node_names_and_namespaces()
         live = {ns.rstrip("/") + "/" + n for n, ns in graph}
         if not self._procs:  # using the graph's sim nodes: take on ones that appear later too
-            for fqn in sorted(f for f in live if f.endswith("/sim") and f not in self._sims):
+            joined = (f for f in live if f.endswith("/sim") and f not in self._sims)
+            for fqn in sorted(f for f in joined if not started_by_another_evolve(f)):
                 log.info("sim node %s joined", fqn)
                 self._attach(fqn, None)
                 self._send_config(self._sims[fqn])
