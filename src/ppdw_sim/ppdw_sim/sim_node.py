@@ -142,7 +142,11 @@ class SimNode(Node):
             record = {"episode": episode, "error": repr(exc), "loci": loci, "config": config.source_path}
         with self._lock:
             self._busy = False
-        self._result_pub.publish(String(data=json.dumps(record)))
+        try:
+            self._result_pub.publish(String(data=json.dumps(record)))
+        except Exception as exc:  # the node was destroyed mid-episode (Ctrl-C): nobody to tell
+            if self.context.ok():
+                self.get_logger().error(f"episode {episode}: result not published: {exc!r}")
 
 
 def main(args: list[str] | None = None) -> None:
