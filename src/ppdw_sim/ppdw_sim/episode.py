@@ -23,8 +23,8 @@ Ratios with distance <= 0 (or without oscillators) are null.
 
 Terminations (fitness -1.0): "fell" when the COG height drops below fall_height_ratio times its
 initial height; "crawled" (only with termination.crawl_contact) when a trunk link (torso, hip,
-pelvis: WalkerSpec.trunk_links, not part of a leg) touches the ground; "stuck" when, within a window of stuck_window_s (consecutive windows from t = 0),
-no foot moves farther than stuck_distance_m from where it was at the window's start; "unstable"
+pelvis: WalkerSpec.trunk_links, not part of a leg) touches the ground; "stuck" when, within a
+window of stuck_window_s (consecutive windows from t = 0), no foot moves farther than stuck_distance_m from where it was at the window's start; "unstable"
 when any state becomes non-finite. Otherwise fitness = distance_m = forward (x) displacement of the
 COG over duration_s.
 """
@@ -42,7 +42,7 @@ from ppdw_sim.body import WalkerSpec
 from ppdw_sim.config import ExperimentConfig
 from ppdw_sim.control import Compliance, Oscillator
 from ppdw_sim.joint_model import CompliantJoints
-from ppdw_sim.physics import World
+from ppdw_sim.physics import World, apply_compliant
 
 FrameCallback = Callable[[float, "World", np.ndarray, np.ndarray, np.ndarray], None]
 """on_frame(t_s, world, q rad, dq rad/s, effort N m): effort is the torque each joint's controller
@@ -144,9 +144,7 @@ class Episode:
                 torques, targets, limits = compliant.commands(
                     [q[p] for p in comp_pos], [dq[p] for p in comp_pos], motor_tau
                 )
-                set_motors(body, comp_idx, pb.TORQUE_CONTROL, forces=torques, physicsClientId=c)
-                set_motors(body, comp_idx, pb.VELOCITY_CONTROL, targetVelocities=targets, forces=limits,
-                           physicsClientId=c)  # fmt: skip
+                apply_compliant(c, body, comp_idx, torques, targets, limits)
             if osc_idx:
                 set_motors(
                     body, osc_idx, pb.POSITION_CONTROL,
@@ -171,8 +169,8 @@ class Episode:
                 break
             if on_frame and k % frame_every == 0:
                 effort = np.array([s[3] for s in states])  # motor torques; + the explicit spring torques
-                for p, tau_spring in zip(comp_pos, torques if comp_idx else (), strict=False):
-                    effort[p] += tau_spring
+                if comp_idx:
+                    effort[comp_pos] += torques
                 on_frame(t_next, world, np.array(q), np.array(dq), effort)
             if com_z < fall_z:
                 terminated = "fell"

@@ -10,8 +10,6 @@ same solver settings as an episode.
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from dataclasses import dataclass
 
 import pybullet as pb
@@ -19,7 +17,13 @@ import pybullet as pb
 from ppdw_sim.config import PhysicsConfig
 from ppdw_sim.control import Compliance
 from ppdw_sim.joint_model import CompliantJoints
-from ppdw_sim.physics import MAX_JOINT_VELOCITY_RAD_S, apply_compliant, effective_inertias
+from ppdw_sim.physics import (
+    MAX_JOINT_VELOCITY_RAD_S,
+    apply_compliant,
+    configure_engine,
+    effective_inertias,
+    load_urdf_text,
+)
 
 _URDF = """<?xml version="1.0"?>
 <robot name="joint_response">
@@ -85,20 +89,8 @@ def simulate_joint(
     solver = (physics or PhysicsConfig()).solver_iterations
     client = pb.connect(pb.DIRECT)
     try:
-        pb.setGravity(0.0, 0.0, 0.0, physicsClientId=client)
-        pb.setPhysicsEngineParameter(
-            fixedTimeStep=timestep_s, numSolverIterations=solver, numSubSteps=0,
-            deterministicOverlappingPairs=1, physicsClientId=client,
-        )  # fmt: skip
-        fd, path = tempfile.mkstemp(suffix=".urdf", prefix="ppdw_joint_")
-        try:
-            with os.fdopen(fd, "w") as fh:
-                fh.write(_URDF.format(i=float(inertia_kg_m2)))
-            body = pb.loadURDF(
-                path, useFixedBase=True, flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client
-            )
-        finally:
-            os.unlink(path)
+        configure_engine(client, timestep_s, solver, 0.0)
+        body = load_urdf_text(client, _URDF.format(i=float(inertia_kg_m2)), useFixedBase=True)
         pb.changeDynamics(
             body, 0, linearDamping=0.0, angularDamping=0.0, jointDamping=0.0,
             maxJointVelocity=MAX_JOINT_VELOCITY_RAD_S, physicsClientId=client,

@@ -35,6 +35,29 @@ def effective_inertias(client: int, body: int, indices: list[int]) -> list[float
     return [float(1.0 / inverse[offset + dofs.index(i), offset + dofs.index(i)]) for i in indices]
 
 
+def configure_engine(client: int, timestep_s: float, solver_iterations: int, gravity_m_s2: float) -> None:
+    """Gravity (m/s^2, along -z) and the solver settings every ppdw world uses."""
+    pb.setGravity(0.0, 0.0, -gravity_m_s2, physicsClientId=client)
+    pb.setPhysicsEngineParameter(
+        fixedTimeStep=timestep_s,
+        numSolverIterations=solver_iterations,
+        numSubSteps=0,
+        deterministicOverlappingPairs=1,
+        physicsClientId=client,
+    )
+
+
+def load_urdf_text(client: int, urdf: str, **load_options) -> int:
+    """Load URDF text (through a temporary file) with inertias from the file; returns the body id."""
+    fd, path = tempfile.mkstemp(suffix=".urdf", prefix="ppdw_")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(urdf)
+        return pb.loadURDF(path, flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client, **load_options)
+    finally:
+        os.unlink(path)
+
+
 def apply_compliant(
     client: int,
     body: int,
@@ -91,14 +114,7 @@ class World:
     def _build(self, renderable: bool) -> None:
         c, ph = self.client, self.physics
         pb.resetSimulation(physicsClientId=c)
-        pb.setGravity(0.0, 0.0, -ph.gravity_m_s2, physicsClientId=c)
-        pb.setPhysicsEngineParameter(
-            fixedTimeStep=ph.timestep_s,
-            numSolverIterations=ph.solver_iterations,
-            numSubSteps=0,
-            deterministicOverlappingPairs=1,
-            physicsClientId=c,
-        )
+        configure_engine(c, ph.timestep_s, ph.solver_iterations, ph.gravity_m_s2)
         plane_shape = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
         plane_visual = -1
         if renderable:
@@ -108,19 +124,9 @@ class World:
         # Slope: the ground rises along +x by slope_rad.
         orn = pb.getQuaternionFromEuler([0.0, -ph.slope_rad, 0.0])
         self.plane = pb.createMultiBody(0, plane_shape, plane_visual, [0, 0, 0], orn, physicsClientId=c)
-        fd, path = tempfile.mkstemp(suffix=".urdf", prefix="ppdw_")
-        try:
-            with os.fdopen(fd, "w") as fh:
-                fh.write(to_urdf(self.spec))
-            root = self.spec.frame_origin(self.spec.root.name)
-            self.body = pb.loadURDF(
-                path,
-                basePosition=[float(root[0]), float(root[1]), float(root[2])],
-                flags=pb.URDF_USE_INERTIA_FROM_FILE,
-                physicsClientId=c,
-            )
-        finally:
-            os.unlink(path)
+        root = self.spec.frame_origin(self.spec.root.name)
+        base = [float(root[0]), float(root[1]), float(root[2])]
+        self.body = load_urdf_text(c, to_urdf(self.spec), basePosition=base)
         n = pb.getNumJoints(self.body, physicsClientId=c)
         self.joint_index: dict[str, int] = {}
         self.link_index: dict[str, int] = {self.spec.root.name: -1}
