@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from ppdw_sim.control import Compliance, Oscillator
 from ppdw_sim.families import decode
+from sim_fixtures import named_loci
 
 from ppdw_sim import genome as G
 
@@ -19,27 +20,6 @@ pytestmark = pytest.mark.timeout(120)
 BODIES = tuple(G.GENE_TABLES)
 EVOLVED = ("biped", "biped_single_actuator", "biped_active", "quadruped")  # GA-designed families
 PI = math.pi
-
-
-def named_loci(
-    body: str,
-    exact: dict[str, float] | None = None,
-    suffix: dict[str, float] | None = None,
-    default: float = 0.0,
-) -> list[float]:
-    """Loci of a body family built by gene name: `exact` names, or every gene ending in `.suffix`."""
-    names = [g.name for g in G.gene_table(body)]
-    exact = dict(exact or {})
-    unknown = set(exact) - set(names)
-    assert not unknown, f"no such genes in {body}: {sorted(unknown)}"
-    out = []
-    for name in names:
-        value = default
-        for suf, v in (suffix or {}).items():
-            if name.endswith("." + suf):
-                value = v
-        out.append(exact.get(name, value))
-    return out
 
 
 def rand(body: str, seed: int) -> list[float]:

@@ -151,17 +151,12 @@ def classify_compliance(elasticity: float, viscosity: float) -> str:
     return "suspension"
 
 
-def energy_episode_kj(result: dict) -> float | None:
-    """Equation 2 summed over the episode (kJ): energy_paper_j * sim_time_s / walking_cycle_s."""
-    e, t, cycle = result.get("energy_paper_j"), result.get("sim_time_s"), result.get("walking_cycle_s")
-    if e is None or t is None or not cycle:
-        return None
-    return float(e) * float(t) / float(cycle) / 1000.0
+def energy_episode_kj(result: dict, key: str = "energy_paper_j") -> float | None:
+    """Equation 2 summed over the episode (kJ): result[key] * sim_time_s / walking_cycle_s.
 
-
-def energy_episode_25nm_kj(result: dict) -> float | None:
-    """Equation 2 with tau = 25 N m (Table 6's "average torque 25 Nm") summed over the episode (kJ)."""
-    e, t, cycle = result.get("energy_paper_25nm_j"), result.get("sim_time_s"), result.get("walking_cycle_s")
+    key "energy_paper_j": the measured torques; "energy_paper_25nm_j": Table 6's "average torque 25 Nm".
+    """
+    e, t, cycle = result.get(key), result.get("sim_time_s"), result.get("walking_cycle_s")
     if e is None or t is None or not cycle:
         return None
     return float(e) * float(t) / float(cycle) / 1000.0

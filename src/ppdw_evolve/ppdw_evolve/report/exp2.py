@@ -8,7 +8,7 @@ from collections.abc import Sequence
 from ppdw_sim.genome import SINGLE_ACTUATOR_CHOICES
 
 from ppdw_evolve.report import paper
-from ppdw_evolve.report.data import Walker, energy_episode_25nm_kj, energy_episode_kj, finite
+from ppdw_evolve.report.data import Walker, energy_episode_kj, finite
 
 
 def single_actuator_type(w: Walker) -> str:
@@ -36,7 +36,7 @@ def table10(walkers: Sequence[Walker]) -> dict[str, dict]:
             best = max(pool, key=lambda w: (w.fitness, finite(w.result.get("distance_m")) or -math.inf))
             d = finite(best.result.get("distance_m"))
             e = energy_episode_kj(best.result)
-            e25 = energy_episode_25nm_kj(best.result)
+            e25 = energy_episode_kj(best.result, "energy_paper_25nm_j")
             row.update(seed=best.seed, distance_m=d, fell=not best.walked, energy_kj=e, energy_25nm_kj=e25)
             if best.walked and e is not None and d is not None and d > 0:
                 row["efficiency_kj_per_m"] = e / d

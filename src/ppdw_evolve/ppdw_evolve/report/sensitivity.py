@@ -17,7 +17,6 @@ import pybullet as pb
 from ppdw_sim.body import WalkerSpec
 from ppdw_sim.config import ExperimentConfig
 from ppdw_sim.episode import Episode
-from ppdw_sim.evaluate import evaluate_loci
 from ppdw_sim.families import decode
 from ppdw_sim.genome import SINGLE_ACTUATOR_CHOICES, random_loci
 
@@ -47,8 +46,8 @@ def random_completion(config: ExperimentConfig, n: int, seed: int) -> RandomComp
     out = RandomCompletion()
     for _ in range(n):
         loci = random_loci(config.body, rng).tolist()
-        r = evaluate_loci(config, loci)
         spec = decode(config.body, loci, config.total_mass_kg)
+        r = Episode(spec, config).run().to_dict()  # what evaluate_loci does, without decoding twice
         t = SINGLE_ACTUATOR_CHOICES[int(spec.parameters["actuated_set"])]
         out.total[t] += 1
         out.terminations[r["terminated"] or "completed"] += 1
