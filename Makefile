@@ -37,17 +37,21 @@ test: build
 EVOLVE := ros_ws/install/ppdw_evolve/lib/ppdw_evolve
 REPLICATE_EXP1_DB := results/replicate_exp1.sqlite
 REPLICATE_EXP2_DB := results/replicate_exp2.sqlite
+REPLICATE_EXP1B_DB := results/replicate_exp1b_active.sqlite
 SENSITIVITY := fall090 fall050 fall010 fall010_crawl fall010_crawl_tau50 fall010_crawl_tau25 fall010_crawl_kp1
 
 .PHONY: replicate-exp1 replicate-exp2 sensitivity
 
 # The affordable replications of the paper's two experiments through the ROS graph (2 sim nodes),
 # then their reports. Interrupted? Run the same target again: it resumes from the last committed
-# generation. exp1 ~40-60 min, exp2 ~30-50 min on 2 cores.
+# generation. exp1 (+ its active-only walker) ~70-90 min, exp2 ~85 min on 2 cores.
 replicate-exp1: build
 	$(SETUP) && $(EVOLVE)/evolve --ros-args -p config:=configs/replicate_exp1.yaml -p workers:=2 \
 	  -p db:=$(REPLICATE_EXP1_DB) $(if $(wildcard $(REPLICATE_EXP1_DB)),-p resume:=true) && \
-	  $(EVOLVE)/report --db $(REPLICATE_EXP1_DB) --out reports/replicate_exp1 --workers 2
+	  $(EVOLVE)/evolve --ros-args -p config:=configs/replicate_exp1b_active.yaml -p workers:=2 \
+	  -p db:=$(REPLICATE_EXP1B_DB) $(if $(wildcard $(REPLICATE_EXP1B_DB)),-p resume:=true) && \
+	  $(EVOLVE)/report --db $(REPLICATE_EXP1_DB) --active-db $(REPLICATE_EXP1B_DB) \
+	    --out reports/replicate_exp1 --workers 2
 
 replicate-exp2: build
 	$(SETUP) && $(EVOLVE)/evolve --ros-args -p config:=configs/replicate_exp2.yaml -p workers:=2 \
