@@ -1,10 +1,10 @@
 # Section 3.3's comparison walker for the exp1 replication: every joint set an oscillator (the
 # "actively controlled walker", body biped_active), otherwise exactly configs/replicate_exp1.yaml
-# (10 s episodes, same physics and terminations) at a smaller GA scale: 4 seeds x 30 generations
-# x 40 genomes = 4,800 episodes. Its best walker is Figs. 6-7's "active" walker in the exp1 report
+# (10 s episodes, same physics and terminations) at a smaller GA scale: 3 seeds x 20 generations
+# x 40 genomes = 2,400 episodes. Its best walker is Figs. 6-7's "active" walker in the exp1 report
 # (`report --active-db`). `make replicate-exp1` runs it after exp1 (resumable).
 name: replicate_exp1b_active
-description: "Replication of exp1's active-only walker (section 3.3): 4 seeds x 30 generations x 40 genomes, 10 s"
+description: "Replication of exp1's active-only walker (section 3.3): 3 seeds x 20 generations x 40 genomes, 10 s"
 body: biped_active
 duration_s: 10.0
 total_mass_kg: 20.0
@@ -21,8 +21,8 @@ termination:
   stuck_distance_m: 0.005
   stuck_window_s: 1.0
 ga:
-  seeds: 4
-  generations: 30
+  seeds: 3
+  generations: 20
   population: 40
   crossover_rate: 0.1
   mutation_rate: 0.1
