@@ -1,5 +1,7 @@
 """Read rosbag2-style MCAP files, including unfinished ones (recorder killed, no summary).
 
+A recording is one file, its numbered split parts, or a folder of them (an evolve run's log,
+``<record_dir>/<name>/<name>_<N>.mcap``): readers take any of these as one log.
 Finished files are read through their index (log-time order). A file without a usable summary is
 read linearly with ``mcap.stream_reader.StreamReader`` (CRCs checked): every complete chunk is
 returned, the truncated tail is reported in ``RecordStream.error`` instead of raised.
@@ -25,11 +27,26 @@ from mcap_ros2.decoder import DecoderFactory
 _LOG = logging.getLogger(__name__)
 
 
+_NUMBERED = re.compile(r"^(.*)_(\d+)\.mcap$")
+
+
+def _part_key(path: Path) -> tuple[str, int, str]:
+    m = _NUMBERED.match(path.name)
+    return (m.group(1), int(m.group(2)), "") if m else (path.stem, -1, path.name)
+
+
 def part_paths(path: str | os.PathLike[str]) -> list[Path]:
-    """The files of one recording: ``run.mcap`` itself, or ``run_0.mcap``, ``run_1.mcap``... in order."""
+    """The files of one recording, in order: ``run.mcap`` itself; or its split parts ``run_0.mcap``,
+    ``run_1.mcap``...; or, for a folder (an evolve run's log), every ``.mcap`` file in it, numbered
+    parts by number."""
     p = Path(path)
     if p.is_file():
         return [p]
+    if p.is_dir():
+        files = sorted((c for c in p.iterdir() if c.suffix == ".mcap" and c.is_file()), key=_part_key)
+        if not files:
+            raise FileNotFoundError(f"no MCAP file in folder {p}")
+        return files
     pattern = re.compile(rf"^{re.escape(p.stem)}_(\d+){re.escape(p.suffix or '.mcap')}$")
     parts = sorted((int(m.group(1)), c) for c in p.parent.glob(f"{p.stem}_*") if (m := pattern.match(c.name)))
     if not parts:
@@ -142,6 +159,11 @@ def _summary(path: Path) -> Any:
     if summary is None or summary.statistics is None:
         return None
     return summary
+
+
+def is_finished(path: str | os.PathLike[str]) -> bool:
+    """True if the file has a readable summary section (its writer finished it)."""
+    return _summary(Path(path)) is not None
 
 
 def scan(path: str | os.PathLike[str]) -> FileInfo:

@@ -5,7 +5,9 @@ definition as rosbag2 writes it), message encoding ``cdr``, channel metadata
 ``offered_qos_profiles`` and ``topic_type_hash``, and a ``rosbag2`` metadata record whose
 ``serialized_metadata`` YAML carries ``ros_distro`` (written when a file opens and again when it
 closes, as rosbag2 does). Chunks go straight to the OS (no user-space buffer), so after a
-``kill -9`` every completed chunk is in the file; ``mcap.reader`` reads such files.
+``kill -9`` every completed chunk is in the file; ``mcap.reader`` reads such files and
+``mcap.repair`` makes them complete again. Files are created exclusively: an existing file is
+never truncated (FileExistsError).
 """
 
 from __future__ import annotations
@@ -42,7 +44,7 @@ class _UnbufferedFile:
     """File sink without a user-space buffer: each chunk written reaches the OS at once."""
 
     def __init__(self, path: Path) -> None:
-        self._raw = io.FileIO(path, "wb")
+        self._raw = io.FileIO(path, "xb")  # exclusive: never truncate an existing file
 
     def write(self, data: bytes) -> int:
         view = memoryview(data)
@@ -56,6 +58,10 @@ class _UnbufferedFile:
 
     def flush(self) -> None:
         """Nothing is buffered here."""
+
+    def fsync(self) -> None:
+        """Ask the OS to put the file on the disk (survives a power loss, not only a crash)."""
+        os.fsync(self._raw.fileno())
 
     def close(self) -> None:
         self._raw.close()
@@ -85,7 +91,11 @@ class Recorder:
     ``split_size_mb`` (MiB of chunks and indexes written to the file; checked at chunk boundaries,
     the summary comes on top) and ``split_duration_s`` (log time) start a new file when exceeded;
     0 disables. With ``repeat_transient_local`` a new split file starts with the last message of
-    every transient-local topic (e.g. ``robot_description``). Thread-safe.
+    every transient-local topic (e.g. ``robot_description``). ``start_index`` numbers the files
+    from that index even without splitting (``<stem>_<start_index>.mcap``, then the next ones): a
+    run folder continued by a resumed process. ``metadata`` records are written at the start of
+    every file (after the ``rosbag2`` one). Files are created exclusively: a name that exists
+    raises FileExistsError, nothing is overwritten. Thread-safe.
     """
 
     def __init__(
@@ -98,6 +108,8 @@ class Recorder:
         split_duration_s: float = 0.0,
         ros_distro: str | None = None,
         repeat_transient_local: bool = True,
+        start_index: int | None = None,
+        metadata: dict[str, dict[str, str]] | None = None,
     ) -> None:
         if compression not in COMPRESSIONS:
             raise ValueError(f"compression must be one of {sorted(COMPRESSIONS)}, got {compression!r}")
@@ -112,6 +124,11 @@ class Recorder:
         self._split_bytes = int(split_size_mb * 1024 * 1024)
         self._split_ns = int(split_duration_s * 1e9)
         self._splitting = self._split_bytes > 0 or self._split_ns > 0
+        if start_index is not None and start_index < 0:
+            raise ValueError(f"start_index must be >= 0, got {start_index}")
+        self._numbered = self._splitting or start_index is not None
+        self._start_index = start_index or 0
+        self._metadata = {k: dict(v) for k, v in (metadata or {}).items()}
         self._distro = ros_distro or os.environ.get("ROS_DISTRO") or DEFAULT_ROS_DISTRO
         self._repeat_transient_local = repeat_transient_local
         self._lock = threading.RLock()
@@ -198,11 +215,21 @@ class Recorder:
             if info.transient_local:
                 info.last = (bytes(cdr_bytes), int(log_time_ns), int(publish))
 
-    def flush(self) -> None:
-        """Finish the open chunk so everything written so far survives a crash."""
+    def flush(self, fsync: bool = False) -> None:
+        """Finish the open chunk so everything written so far survives a crash of this process
+        (``fsync``: also wait until it is on the disk, so it survives a power loss)."""
         with self._lock:
             if self._writer is not None:
                 self._writer.flush()
+                if fsync and self._sink is not None:
+                    self._sink.fsync()
+
+    def add_metadata(self, name: str, data: dict[str, str]) -> None:
+        """Write one metadata record into the current file now."""
+        with self._lock:
+            if self._writer is None:
+                raise RuntimeError("recorder is closed")
+            self._writer.add_metadata(name, {str(k): str(v) for k, v in data.items()})
 
     def close(self) -> None:
         """Finish the current file (summary, indexes, footer). Idempotent."""
@@ -220,7 +247,7 @@ class Recorder:
 
     # -- internals --------------------------------------------------------------------------
     def _open_next(self) -> None:
-        index = len(self._paths) if self._splitting else None
+        index = self._start_index + len(self._paths) if self._numbered else None
         path = part_path(self._output, index)
         self._sink = _UnbufferedFile(path)
         self._writer = Writer(
@@ -235,6 +262,8 @@ class Recorder:
         self._channel_ids = {}
         self._file_start_ns = None
         self._write_bag_metadata()
+        for name, data in self._metadata.items():
+            self._writer.add_metadata(name, data)
         self._file_base = self._sink.tell()  # header + metadata: not counted against split_size_mb
         for info in self._topics.values():
             self._register(info)
