@@ -17,7 +17,7 @@ from ppdw_sim.config import ConfigError, ExperimentConfig, load_config
 
 from ppdw_evolve.evaluation.backends import EvaluationError, Evaluator
 from ppdw_evolve.evolution.progress import format_progress
-from ppdw_evolve.evolution.run import run_evolution
+from ppdw_evolve.evolution.run import generation_record, run_evolution
 from ppdw_evolve.store.export import export_best
 from ppdw_evolve.store.results import ResultsStore, StoreError
 
@@ -139,8 +139,51 @@ class EvolveJob:
         if self.extra_on_generation:
             self.extra_on_generation(record)
 
+    def _check_log_folder(self) -> None:
+        """Before anything is created: refuse a log folder that holds another run's files."""
+        from ppdw_evolve.mcap.run_recorder import check_log_folder
+
+        started = None
+        if self.s.resume and self.db.exists():
+            try:
+                with ResultsStore.open_readonly(self.db) as store:
+                    started = store.run_info()["started_at"]
+            except StoreError:
+                started = None
+        problem = check_log_folder(Path(self.s.record_dir), self.config.name, started)
+        if problem:
+            raise JobError(f"record: {problem}")
+
+    def _open_log(self) -> None:
+        """Open the run's log and re-record what the database holds but the log does not."""
+        from ppdw_evolve.mcap.run_recorder import RunRecorder
+
+        assert self.store is not None
+        try:
+            self.recorder = RunRecorder(
+                Path(self.s.record_dir), self.config.name, run_started_at=self.store.run_info()["started_at"],
+                database=str(self.db), all_episodes=self.s.record_all_episodes,
+            )  # fmt: skip
+        except ValueError as exc:
+            raise JobError(f"record: {exc}") from None
+        for repaired in self.recorder.repaired:
+            log.warning("log: %s", repaired.line())
+        logged = self.recorder.logged
+        twice = sorted(k for k, n in logged.items() if n > 1)
+        if twice:
+            log.warning("log %s holds generations more than once: %s", self.recorder.folder, twice)
+        missing = [(r["seed"], r["generation"]) for r in self.store.generation_rows()
+                   if (r["seed"], r["generation"]) not in logged]  # fmt: skip
+        for seed, generation in missing:
+            self.recorder.on_generation(self.config, generation_record(self.store, seed, generation), recovered=True)
+        if missing:
+            log.warning("log %s: re-recorded %d committed generations that were missing (recovered): %s",
+                        self.recorder.folder, len(missing), ", ".join(f"{s}:{g}" for s, g in missing))  # fmt: skip
+
     def run(self) -> dict:
         """Evolve every seed; returns where the results are and the best fitness per seed."""
+        if self.s.record:
+            self._check_log_folder()
         self.store = self._open_store()
         started = time.perf_counter()
         try:
@@ -149,11 +192,7 @@ class EvolveJob:
             if warm_up is not None:  # start worker processes before the first timed generation
                 warm_up()
             if self.s.record:
-                from ppdw_evolve.mcap.run_recorder import RunRecorder
-
-                self.recorder = RunRecorder(
-                    Path(self.s.record_dir), self.config.name, all_episodes=self.s.record_all_episodes
-                )
+                self._open_log()
             stop = (lambda: not self.node.context.ok()) if self.node is not None else None
             outcome = run_evolution(
                 self.config, self.evaluator, self.store, self.seeds,
@@ -177,7 +216,8 @@ class EvolveJob:
         }
         if self.recorder is not None:
             self.recorder.close()
-            summary["log"] = [str(p) for p in self.recorder.paths()]
+            summary["log"] = str(self.recorder.folder)
+            summary["log_files"] = [str(p) for p in self.recorder.paths()]
             self.recorder = None
         return summary
 

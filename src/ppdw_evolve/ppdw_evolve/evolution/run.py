@@ -45,6 +45,16 @@ class GenerationRecord:
     best_index: int
 
 
+def generation_record(store: ResultsStore, seed: int, generation: int) -> GenerationRecord:
+    """The :class:`GenerationRecord` of a committed generation, rebuilt from the store (what
+    ``on_generation`` got when it was committed: same loci, results and best so far)."""
+    loci, results = store.population(seed, generation)
+    best = store.best_individual(seed, up_to_generation=generation)
+    assert best is not None  # the generation itself is committed
+    return GenerationRecord(seed, generation, loci, results, best["loci"], best["result"], best["generation"],
+                            best["index"])  # fmt: skip
+
+
 @dataclass(frozen=True)
 class EvolutionOutcome:
     """What :func:`run_evolution` returns."""

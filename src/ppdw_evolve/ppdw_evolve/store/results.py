@@ -411,15 +411,17 @@ class ResultsStore:
         ).fetchone()
         return None if row is None else json.loads(row[0])
 
-    def best_individual(self, seed: int) -> dict | None:
-        """Best individual of a seed over all generations (ties: earliest generation, lowest index).
+    def best_individual(self, seed: int, up_to_generation: int | None = None) -> dict | None:
+        """Best individual of a seed over all generations, or over generations <= ``up_to_generation``
+        (the best so far after it); ties: earliest generation, lowest index.
 
         Returns ``{"seed", "generation", "index", "loci", "result"}`` or None if the seed has none.
         """
+        limit = "" if up_to_generation is None else " AND generation<=?"
         row = self._conn.execute(
-            "SELECT generation, idx, loci, result FROM individual WHERE seed=? "
+            f"SELECT generation, idx, loci, result FROM individual WHERE seed=?{limit} "
             "ORDER BY fitness DESC, generation ASC, idx ASC LIMIT 1",
-            (seed,),
+            (seed,) if up_to_generation is None else (seed, up_to_generation),
         ).fetchone()
         if row is None:
             return None
