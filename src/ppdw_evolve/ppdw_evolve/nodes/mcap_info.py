@@ -1,7 +1,9 @@
 """``ros2 run ppdw_evolve mcap_info logs/run.mcap``: summary of a recording like ``ros2 bag info``.
 
 Works on finished files (read from the summary section) and on unfinished ones (recorder killed:
-the complete chunks are scanned). A split recording is given by its output name or any part.
+the complete chunks are scanned). A split recording is given by its output name or any part, an
+evolve run's log by its folder. ``--repair`` first makes every unfinished file complete again
+(``ppdw_evolve.mcap.repair``: re-indexed with its summary, rewritten atomically).
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ import sys
 from collections.abc import Sequence
 
 from ppdw_evolve.mcap.reader import FileInfo, part_paths, scan
+from ppdw_evolve.mcap.repair import repair_all
 
 _LOG = logging.getLogger("mcap_info")
 
@@ -76,7 +79,7 @@ def format_info(infos: Sequence[FileInfo]) -> str:
     for info in unindexed:
         lines.append(
             f"{'Index:':<19}{info.path.name}: NOT indexed, {info.error}; "
-            f"{info.chunk_count} complete chunks read"
+            f"{info.chunk_count} complete chunks read (mcap_info --repair makes it complete)"
         )
     return "\n".join(lines) + "\n"
 
@@ -85,12 +88,22 @@ def main(args: list[str] | None = None) -> None:
     """Entry point; exit code 2 if a file is missing or not MCAP."""
     logging.basicConfig(level=logging.WARNING, format="[%(levelname)s] [%(name)s]: %(message)s")
     parser = argparse.ArgumentParser(prog="mcap_info", description="Summarize MCAP recordings.")
-    parser.add_argument("paths", nargs="+", help="MCAP file(s), or the output name of a split recording")
+    parser.add_argument(
+        "paths", nargs="+", help="MCAP file(s), the output name of a split recording, or a run's log folder"
+    )
+    parser.add_argument(
+        "--repair", action="store_true",
+        help="first rewrite unfinished files complete (summary and indexes; an evolve log keeps whole generations)",
+    )  # fmt: skip
     parsed = parser.parse_args(sys.argv[1:] if args is None else args)
     code = 0
     for path in parsed.paths:
         try:
-            infos = [scan(p) for p in part_paths(path)]
+            parts = part_paths(path)
+            if parsed.repair:
+                for result in repair_all(parts):
+                    sys.stdout.write(result.line() + "\n")
+            infos = [scan(p) for p in parts]
         except (OSError, ValueError) as exc:
             _LOG.error("%s: %s", path, exc)
             code = 2

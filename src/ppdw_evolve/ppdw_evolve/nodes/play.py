@@ -1,5 +1,8 @@
 """``ros2 run ppdw_evolve play logs/run.mcap``: republish a recording with its original timing.
 
+The recording is a file, a split recording's output name, or an evolve run's log folder (its
+numbered files are played one after the other, as one log).
+
 Thin node over ``ppdw_evolve.mcap.reader``. Messages are published as recorded CDR bytes, spaced
 by their log times divided by ``rate``; each publisher offers the QoS recorded in the channel's
 ``offered_qos_profiles`` (so latched topics stay latched). Topics whose type has no Python
@@ -214,7 +217,7 @@ def main(args: list[str] | None = None) -> None:
     logging.basicConfig(level=logging.INFO, format="[%(levelname)s] [%(name)s]: %(message)s")
     argv = sys.argv if args is None else args
     parser = argparse.ArgumentParser(prog="play", description="Republish an MCAP recording.")
-    parser.add_argument("path", help="MCAP file (or the output name of a split recording)")
+    parser.add_argument("path", help="MCAP file, the output name of a split recording, or a run's log folder")
     parsed = parser.parse_args(rclpy.utilities.remove_ros_args(argv)[1:])
     try:
         part_paths(parsed.path)

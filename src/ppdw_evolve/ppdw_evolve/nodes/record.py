@@ -4,11 +4,15 @@ Thin node around ``ppdw_evolve.mcap.recorder.Recorder``. Subscribes raw (CDR byt
 topic (empty ``topics`` = every visible topic, also ones appearing later; the graph is polled),
 with a QoS request adapted to the publishers' offers as rosbag2 does (transient-local if all
 offer it, so latched ``robot_description`` is recorded). Ctrl-C / SIGTERM finish the file.
+An existing output (or a split part of it) is never overwritten: the node refuses to start unless
+``overwrite:=true`` asks it to delete those files first. After a kill -9, ``mcap_info --repair``
+makes the file complete again.
 """
 
 from __future__ import annotations
 
 import logging
+import re
 import sys
 import time
 from collections.abc import Callable
@@ -23,7 +27,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.topic_endpoint_info import TopicEndpointInfo
 from rclpy.validate_full_topic_name import validate_full_topic_name
 
-from ppdw_evolve.mcap.recorder import COMPRESSIONS, Recorder, part_path
+from ppdw_evolve.mcap.recorder import COMPRESSIONS, Recorder
 from ppdw_evolve.mcap.schema import QosOffer
 from ppdw_evolve.nodes.node_main import import_message_type, is_number, run_node
 
@@ -87,7 +91,7 @@ def check_parameter(name: str, value: Any) -> str | None:
 # `topics` are read-only after start.
 PARAMETERS: list[tuple[str, Any, str, bool]] = [
     ("output", "", "MCAP file to write; '' = logs/record_<UTC time>.mcap", False),
-    ("overwrite", False, "replace an existing output file", False),
+    ("overwrite", False, "delete an existing output (and its split parts) first, instead of refusing", False),
     (
         "topics",
         Parameter.Type.STRING_ARRAY,
@@ -102,6 +106,15 @@ PARAMETERS: list[tuple[str, Any, str, bool]] = [
     ("flush_period_s", 5.0, "finish the open chunk this often so a crash loses less, s; 0 = when full", True),
     ("queue_depth", 1000, "subscription history per topic (keep last), messages", False),
 ]
+
+
+def existing_outputs(output: Path) -> list[Path]:
+    """Files a recording to ``output`` could collide with: ``output`` and its parts ``<stem>_N.mcap``."""
+    found = [output] if output.exists() else []
+    pattern = re.compile(rf"^{re.escape(output.stem)}_\d+\.mcap$")
+    if output.parent.is_dir():
+        found += sorted(c for c in output.parent.iterdir() if pattern.match(c.name))
+    return found
 
 
 def _hidden(topic: str) -> bool:
@@ -132,9 +145,16 @@ class RecordNode(Node):
         if not output.endswith(".mcap"):
             output += ".mcap"
         split_mb, split_s = self._float("split_size_mb"), self._float("split_duration_s")
-        first = part_path(Path(output), 0 if split_mb > 0 or split_s > 0 else None)
-        if first.exists() and not self.get_parameter("overwrite").value:
-            raise FileExistsError(f"{first} exists; choose another output or set overwrite:=true")
+        existing = existing_outputs(Path(output))
+        if existing and not self.get_parameter("overwrite").value:
+            names = ", ".join(str(p) for p in existing[:3]) + (" ..." if len(existing) > 3 else "")
+            raise FileExistsError(
+                f"{names} already exist(s): a recording is never overwritten; choose another output "
+                "or set overwrite:=true to delete it first"
+            )
+        for old in existing:  # overwrite:=true: the user's explicit choice, said in the log
+            self.get_logger().warning(f"overwrite:=true: deleting {old}")
+            old.unlink()
         self._recorder = Recorder(
             output,
             compression=self.get_parameter("compression").value,
