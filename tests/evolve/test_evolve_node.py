@@ -94,7 +94,8 @@ def test_backends_bit_identical(tmp_path, reference, backend, workers):
 @pytest.mark.timeout(240)
 def test_kill9_then_resume_equals_uninterrupted(tmp_path, reference):
     db = tmp_path / "run.sqlite"
-    proc = subprocess.Popen(evolve_cmd(db, "-p", "backend:=ros", "-p", "workers:=2"), cwd=REPO,
+    record = ("-p", "record:=true", "-p", f"record_dir:={tmp_path / 'logs'}")
+    proc = subprocess.Popen(evolve_cmd(db, "-p", "backend:=ros", "-p", "workers:=2", *record), cwd=REPO,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
     try:
         deadline = time.monotonic() + 90
@@ -115,14 +116,24 @@ def test_kill9_then_resume_equals_uninterrupted(tmp_path, reference):
             proc.kill()
     assert committed >= 2
     assert not wait_no_sims(), "sim processes outlived a kill -9 of the evolve node"
-    again = run_evolve(db, "-p", "backend:=ros", "-p", "workers:=2")
+    again = run_evolve(db, "-p", "backend:=ros", "-p", "workers:=2", *record)
     assert again.returncode != 0 and "resume" in (again.stderr + again.stdout)
-    resumed = run_evolve(db, "-p", "backend:=ros", "-p", "workers:=2", "-p", "resume:=true")
+    resumed = run_evolve(db, "-p", "backend:=ros", "-p", "workers:=2", "-p", "resume:=true", *record)
     assert resumed.returncode == 0, resumed.stderr + resumed.stdout
     got = content(db)
     assert got["individual"] == reference["individual"]
     assert got["generation"] == reference["generation"]
     assert got["ga_state"] == reference["ga_state"]
+    # the run's log: both processes' files, indexed, each committed generation marked exactly once
+    from ppdw_evolve.mcap.reader import iter_decoded, part_paths, scan
+
+    folder = tmp_path / "logs" / "demo"
+    files = part_paths(folder)
+    assert [f.name for f in files] == ["demo_0.mcap", "demo_1.mcap"][: len(files)] and files  # 1 if all was committed
+    assert all(scan(f).indexed for f in files)
+    marks = [{kv.key: kv.value for kv in m.values} for _, m in iter_decoded(folder, ["/evolve/progress"])]
+    pairs = [(int(v["seed"]), int(v["generation"])) for v in marks]
+    assert sorted(pairs) == [(s, g) for s in (0, 1) for g in range(3)] and len(set(pairs)) == len(pairs)
 
 
 def start_sim(ns: str, log: Path) -> subprocess.Popen:

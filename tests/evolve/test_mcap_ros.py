@@ -300,3 +300,26 @@ def test_bad_startup_parameter_is_a_clear_error(start: Callable[..., Any], tmp_p
     assert rec.wait(timeout=20) == 2
     assert "compression='bogus' rejected: need zstd, lz4 or none" in output(rec)
     assert not (tmp_path / "x.mcap").exists()
+
+
+def test_record_never_overwrites_an_existing_output_or_split_part(
+    start: Callable[..., Any], tmp_path: Path
+) -> None:
+    out = tmp_path / "run.mcap"
+    out.write_bytes(b"an earlier recording")
+    rec = start("record", "--ros-args", "-p", f"output:={out}")
+    assert rec.wait(timeout=20) == 2
+    assert f"{out} already exist(s): a recording is never overwritten" in output(rec)
+    assert out.read_bytes() == b"an earlier recording"
+    part = tmp_path / "split_1.mcap"  # only a later part exists: splitting would reach it
+    part.write_bytes(b"part 1")
+    rec = start("record", "--ros-args", "-p", f"output:={tmp_path / 'split.mcap'}", "-p", "split_size_mb:=1")
+    assert rec.wait(timeout=20) == 2
+    assert f"{part} already exist(s)" in output(rec)
+    assert part.read_bytes() == b"part 1" and not (tmp_path / "split_0.mcap").exists()
+    rec = start("record", "--ros-args", "-p", f"output:={out}", "-p", "overwrite:=true")  # explicit
+    wait_for(lambda: out.exists() and out.read_bytes()[:1] == b"\x89", "a new MCAP file at the output")
+    rec.send_signal(signal.SIGINT)
+    assert rec.wait(timeout=15) == 0, output(rec)
+    assert f"overwrite:=true: deleting {out}" in output(rec)
+    assert scan(out).indexed
