@@ -144,12 +144,14 @@ class EvolveJob:
         from ppdw_evolve.mcap.run_recorder import check_log_folder
 
         started = None
-        if self.s.resume and self.db.exists():
+        if self.db.exists():
             try:
                 with ResultsStore.open_readonly(self.db) as store:
                     started = store.run_info()["started_at"]
             except StoreError:
                 started = None
+        if started is not None and not self.s.resume:
+            return  # the store refuses this run (resume it, or another db): its message says so
         problem = check_log_folder(Path(self.s.record_dir), self.config.name, started)
         if problem:
             raise JobError(f"record: {problem}")
