@@ -33,7 +33,9 @@ TINY = ["-p", "config:=configs/demo.yaml", "-p", "seeds:=2", "-p", "generations:
 ALL = [(s, g) for s in (0, 1) for g in (0, 1, 2)]
 
 
-def evolve(tmp: Path, *extra: str, kill: str | None = None, db: str = "run.sqlite") -> subprocess.CompletedProcess:
+def evolve(
+    tmp: Path, *extra: str, kill: str | None = None, db: str = "run.sqlite"
+) -> subprocess.CompletedProcess:
     """Run the installed evolve node on the tiny config (local backend), recording into tmp/logs."""
     cmd = [str(executable("ppdw_evolve", "evolve")), "--ros-args", *TINY, "-p", f"db:={tmp / db}",
            "-p", f"export_dir:={tmp / 'best'}", "-p", f"record_dir:={tmp / 'logs'}", *extra]  # fmt: skip
@@ -81,7 +83,9 @@ def comparable(gen: dict) -> dict:
     """What must equal between a live and a recovered generation: results, best, replayed joints."""
     from std_msgs.msg import Float64MultiArray, String
 
-    results = [json.loads(deserialize_message(d, String).data) for t, d in gen["messages"] if t == "/evolve/results"]
+    results = [
+        json.loads(deserialize_message(d, String).data) for t, d in gen["messages"] if t == "/evolve/results"
+    ]
     (best,) = [deserialize_message(d, Float64MultiArray) for t, d in gen["messages"] if t == "/evolve/best"]
     joints = [list(deserialize_message(d, JointState).position) for t, d in gen["messages"]
               if t == "/replay/joint_states"]  # fmt: skip
@@ -146,7 +150,9 @@ def test_kill_9_at_five_points_then_resume_logs_each_generation_once(tmp_path, r
     for g in gens:
         assert comparable(g) == reference["gens"][g["key"]], g["key"]
     # the repair of file 2 recorded what it dropped (the half-written s1g1)
-    meta = [r for r in RecordStream(folder / "demo_2.mcap") if isinstance(r, Metadata) and r.name == "ppdw_repair"]
+    meta = [
+        r for r in RecordStream(folder / "demo_2.mcap") if isinstance(r, Metadata) and r.name == "ppdw_repair"
+    ]
     assert meta and int(meta[0].metadata["messages_dropped"]) > 0
     # the log reads as one, through the index, in log-time order
     times = [m.log_time_ns for m in iter_raw_messages(folder)]

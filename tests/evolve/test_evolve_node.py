@@ -129,7 +129,8 @@ def test_kill9_then_resume_equals_uninterrupted(tmp_path, reference):
 
     folder = tmp_path / "logs" / "demo"
     files = part_paths(folder)
-    assert [f.name for f in files] == ["demo_0.mcap", "demo_1.mcap"][: len(files)] and files  # 1 if all was committed
+    names = [f.name for f in files]  # one file only if the kill came after the last commit
+    assert names in (["demo_0.mcap"], ["demo_0.mcap", "demo_1.mcap"]), names
     assert all(scan(f).indexed for f in files)
     marks = [{kv.key: kv.value for kv in m.values} for _, m in iter_decoded(folder, ["/evolve/progress"])]
     pairs = [(int(v["seed"]), int(v["generation"])) for v in marks]

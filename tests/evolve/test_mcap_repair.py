@@ -33,7 +33,10 @@ def unfinished_copy(rec: Recorder, dest: Path) -> Path:
 
 
 def texts(path: Path, topic: str | None = None) -> list[str]:
-    return [deserialize_message(m.data, String).data for m in iter_raw_messages(path, None if topic is None else [topic])]
+    return [
+        deserialize_message(m.data, String).data
+        for m in iter_raw_messages(path, None if topic is None else [topic])
+    ]
 
 
 def test_no_footer_is_rewritten_complete_and_indexed(tmp_path: Path) -> None:

@@ -177,7 +177,9 @@ class EvolveJob:
         missing = [(r["seed"], r["generation"]) for r in self.store.generation_rows()
                    if (r["seed"], r["generation"]) not in logged]  # fmt: skip
         for seed, generation in missing:
-            self.recorder.on_generation(self.config, generation_record(self.store, seed, generation), recovered=True)
+            self.recorder.on_generation(
+                self.config, generation_record(self.store, seed, generation), recovered=True
+            )
         if missing:
             log.warning("log %s: re-recorded %d committed generations that were missing (recovered): %s",
                         self.recorder.folder, len(missing), ", ".join(f"{s}:{g}" for s, g in missing))  # fmt: skip

@@ -131,7 +131,9 @@ def repair(
         for record in stream:
             if not started:
                 header = stream.header
-                writer.start(profile=header.profile if header else "", library=header.library if header else "")
+                writer.start(
+                    profile=header.profile if header else "", library=header.library if header else ""
+                )
                 started = True
             if isinstance(record, Schema) and record.id not in schema_ids:
                 schema_ids[record.id] = writer.register_schema(record.name, record.encoding, record.data)
