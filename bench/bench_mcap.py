@@ -4,7 +4,10 @@ recording through the installed ``record`` node.
 1. A walk replay of 600 frames (6 s at 100 Hz) of an 8-joint, 9-link walker: bytes on disk per
    compression, bytes per frame, write time.
 2. ``Recorder.write`` of pre-serialized 8-joint JointState messages: messages/s and MB/s.
-3. ``--ros``: a publisher at a fixed rate -> installed ``record`` (subscription, raw CDR) -> file;
+3. The evolve log's per-generation flush (issue 15): demo-sized generations (24 result messages,
+   the best, a 150-frame replay, the progress marker) written with no flush, with a flush at every
+   generation, and with flush + fsync: time per generation, file size, and the ratios.
+4. ``--ros``: a publisher at a fixed rate -> installed ``record`` (subscription, raw CDR) -> file;
    messages recorded vs published.
 
 Run: ``python bench/bench_mcap.py [--ros]`` (``--ros`` needs the workspace built; PPDW_INSTALL
@@ -125,6 +128,70 @@ def bench_recorder(tmp: Path, n: int = 20_000) -> None:
         )
 
 
+def bench_generation_flush(tmp: Path, generations: int = 48, repeats: int = 5) -> None:
+    import json
+
+    from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+    from std_msgs.msg import Float64MultiArray, String
+
+    urdf, names = walker()
+    # 6 s at 100 Hz, every 4th frame: what the evolve log replays; a different stretch of motion
+    # per generation (identical replays would compress across generations unrealistically well)
+    walks = [frames(150 * (g + 1), names)[150 * g :] for g in range(min(generations, 8))]
+    result = {"fitness": 0.0123, "distance_m": 0.0123, "energy_paper_j": 12.3, "mechanical_energy_j": 4.5,
+              "cost_of_transport": 1.2, "walking_cycle_s": 0.8, "angular_velocity_rad_s": 7.1,
+              "terminated": None, "sim_time_s": 6.0, "actuated_joints": 1, "episode": 17}  # fmt: skip
+    results = [
+        serialize_message(String(data=json.dumps({"seed": 0, "generation": 0, "index": i,
+                                                  "loci": [0.1 * i + k for k in range(10)], **result})))
+        for i in range(24)
+    ]  # fmt: skip
+    best = serialize_message(Float64MultiArray(data=[0.5] * 10))
+    status = DiagnosticStatus(name="seed 0", message="seed 0 generation 0")
+    status.values = [KeyValue(key=k, value="0.123") for k in ("seed", "generation", "best", "mean", "worst")]
+    marker = serialize_message(status)
+    timing: dict[str, float] = {}
+    cpu: dict[str, float] = {}
+    sizes: dict[str, int] = {}
+    in_flush: dict[str, float] = {}
+    for mode in ("none", "flush", "fsync"):
+        best_s = best_cpu = math.inf
+        for r in range(repeats):
+            path = tmp / f"gens_{mode}_{r}.mcap"
+            start, start_cpu = time.perf_counter(), time.process_time()
+            with Recorder(path, compression="zstd") as rec:
+                t = T0
+                for g in range(generations):
+                    for data in results:
+                        rec.write("/evolve/results", "std_msgs/msg/String", data, t)
+                    rec.write("/evolve/best", "std_msgs/msg/Float64MultiArray", best, t)
+                    walk = walks[g % len(walks)]
+                    write_walk_replay(
+                        rec, urdf, walk, t + 1_000_000 - int(walk[0].t_s * 1e9), prefix="/replay"
+                    )
+                    rec.write("/evolve/progress", "diagnostic_msgs/msg/DiagnosticStatus", marker, t)
+                    if mode != "none":
+                        f0 = time.perf_counter()
+                        rec.flush(fsync=mode == "fsync")
+                        in_flush[mode] = in_flush.get(mode, 0.0) + time.perf_counter() - f0
+                    t += 7_000_000_000
+            best_s = min(best_s, time.perf_counter() - start)
+            best_cpu = min(best_cpu, time.process_time() - start_cpu)
+            sizes[mode] = path.stat().st_size
+        timing[mode], cpu[mode] = best_s / generations, best_cpu / generations
+    for mode in ("none", "flush", "fsync"):
+        print(
+            f"evolve log, {generations} demo generations, {mode:>5}: wall {timing[mode] * 1000:6.1f} ms/gen "
+            f"(x{timing[mode] / timing['none']:4.2f}), CPU {cpu[mode] * 1000:6.1f} ms/gen "
+            f"(x{cpu[mode] / cpu['none']:4.2f}), file {sizes[mode] / 1024:7.1f} KiB (x{sizes[mode] / sizes['none']:4.2f})"
+            + (
+                f", in flush {in_flush[mode] / generations / repeats * 1000:.2f} ms/gen"
+                if mode in in_flush
+                else ""
+            )
+        )
+
+
 def bench_ros(tmp: Path, rate_hz: float = 1000.0, seconds: float = 3.0) -> None:
     import rclpy
     from rclpy.node import Node
@@ -171,6 +238,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         bench_walk_replay(Path(tmp))
         bench_recorder(Path(tmp))
+        bench_generation_flush(Path(tmp))
         if args.ros:
             bench_ros(Path(tmp))
 
