@@ -5,7 +5,9 @@
 3. write the report of the run;
 4. stream the best gait to a mock RC servo for a few seconds and print what the device received.
 
-Every step runs the installed executables (what `ros2 run` starts). Old demo outputs are replaced.
+Every step runs the installed executables (what `ros2 run` starts). The demo starts afresh: it
+deletes its own old outputs first (results/demo.sqlite, results/demo_best, logs/demo,
+reports/demo), since `evolve` and `record` never overwrite a log (they refuse instead).
 """
 
 from __future__ import annotations
@@ -43,7 +45,7 @@ def main() -> None:
     results, logs, reports = REPO / "results", REPO / "logs", REPO / "reports" / "demo"
     for old in [results / "demo.sqlite", results / "demo.sqlite-wal", results / "demo.sqlite-shm"]:
         old.unlink(missing_ok=True)
-    for d in (results / "demo_best", logs / "demo", reports):
+    for d in (results / "demo_best", logs / "demo", reports):  # explicitly: nothing overwrites a log
         shutil.rmtree(d, ignore_errors=True)
     run([exe("ppdw_evolve", "evolve"), "--ros-args", "-p", "config:=configs/demo.yaml", "-p", "backend:=ros",
          "-p", "db:=results/demo.sqlite", "-p", "export_dir:=results/demo_best",
@@ -51,8 +53,7 @@ def main() -> None:
     best = sorted((results / "demo_best").glob("best_seed*.json"))
     fitness = {p.name: json.loads(p.read_text())["fitness"] for p in best}
     top = max(best, key=lambda p: fitness[p.name])
-    for log in sorted((logs / "demo").glob("demo*.mcap")):
-        run([exe("ppdw_evolve", "mcap_info"), str(log)])
+    run([exe("ppdw_evolve", "mcap_info"), str(logs / "demo" / "demo")])  # the run's log folder
     run([exe("ppdw_evolve", "report"), "--db", "results/demo.sqlite", "--out", str(reports)])
     # The servo side: record joint_commands and joint_states while the best gait streams.
     servo_log = logs / "demo" / "servo.mcap"
@@ -74,7 +75,7 @@ def main() -> None:
     print("\n== demo outputs ==")
     print(f"database     : {results / 'demo.sqlite'}")
     print(f"best genomes : {', '.join(str(p) for p in best)}  (fitness {fitness})")
-    print(f"MCAP logs    : {logs / 'demo'}")
+    print(f"MCAP logs    : {logs / 'demo' / 'demo'} (the run), {servo_log} (the servo)")
     print(f"report       : {reports / 'report.md'}")
 
 
