@@ -199,9 +199,12 @@ class RunRecorder:
             self.recorder = Recorder(self.folder / f"{self.name}.mcap", compression="zstd",
                                      start_index=self._next_index, metadata={RUN_METADATA: self._identity})  # fmt: skip
         rec = self.recorder
+        fitness = [float(r["fitness"]) for r in record.results]
+        order = range(len(fitness)) if self.all_episodes else [int(np.argmax(fitness))]
+        # simulated before anything is written: an error here leaves no half generation behind
+        replays = [walk_frames(config, record.loci[i].tolist(), self.frame_every) for i in order]
         self._writing = (record.seed, record.generation)
         t0 = self.cursor_ns
-        fitness = [float(r["fitness"]) for r in record.results]
         for i, result in enumerate(record.results):
             doc = {"seed": record.seed, "generation": record.generation, "index": i,
                    "loci": record.loci[i].tolist(), **result}  # fmt: skip
@@ -212,9 +215,7 @@ class RunRecorder:
         dim = MultiArrayDimension(label=label, size=len(record.best_loci), stride=len(record.best_loci))
         self._write("/evolve/best", ARRAY_TYPE, Float64MultiArray(layout=MultiArrayLayout(dim=[dim]),
                                                                  data=list(record.best_loci)), t0)  # fmt: skip
-        order = range(len(fitness)) if self.all_episodes else [int(np.argmax(fitness))]
-        for i in order:
-            urdf, frames = walk_frames(config, record.loci[i].tolist(), self.frame_every)
+        for urdf, frames in replays:
             write_walk_replay(rec, urdf, frames, self.cursor_ns + 1_000_000, prefix="/replay")
             self.cursor_ns += int((frames[-1].t_s if frames else 0.0) * 1e9) + 1_000_000_000
         status = DiagnosticStatus(name=f"seed {record.seed}", hardware_id="ppdw_evolve",
