@@ -14,6 +14,7 @@ from typing import Any
 
 import yaml
 
+ENGINES = ("pybullet", "mujoco")
 BODIES = ("biped", "biped_single_actuator", "biped_active", "quadruped", "ppdw_biped", "ppdw_quadruped")
 
 
@@ -35,6 +36,7 @@ class PhysicsConfig:
     oscillator_velocity_gain: float = 1.0
     solver_iterations: int = 50
     slope_rad: float = 0.0  # ground pitch; positive = uphill in +x (robustness checks)
+    engine: str = "pybullet"  # physics engine: pybullet (the default) or mujoco (docs/model.md)
 
 
 @dataclass(frozen=True)
@@ -154,6 +156,7 @@ def _check_ranges(c: ExperimentConfig) -> None:
     need(p.contact_damping_n_s_m >= 0.0, "physics.contact_damping_n_s_m must be >= 0")
     need(p.oscillator_torque_limit_nm > 0.0, "physics.oscillator_torque_limit_nm must be > 0")
     need(p.solver_iterations >= 1, "physics.solver_iterations must be >= 1")
+    need(p.engine in ENGINES, f"physics.engine: {p.engine!r} is not one of {list(ENGINES)}")
     need(abs(p.slope_rad) < 0.5, f"physics.slope_rad: {p.slope_rad} must be within +-0.5")
     t = c.termination
     need(

@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 import pybullet as pb
@@ -42,38 +41,12 @@ from ppdw_sim.body import WalkerSpec
 from ppdw_sim.config import ExperimentConfig
 from ppdw_sim.control import Compliance, Oscillator
 from ppdw_sim.joint_model import CompliantJoints
+from ppdw_sim.outcome import EpisodeResult, episode_result
 from ppdw_sim.physics import World, apply_compliant
 
 FrameCallback = Callable[[float, "World", np.ndarray, np.ndarray, np.ndarray], None]
 """on_frame(t_s, world, q rad, dq rad/s, effort N m): effort is the torque each joint's controller
 applied during the last step (motor torque, plus the explicit spring torque of compliant joints)."""
-
-
-@dataclass
-class EpisodeResult:
-    """The per-episode result keys of `evaluate --json` (SI units)."""
-
-    fitness: float
-    distance_m: float
-    energy_paper_j: float | None
-    efficiency_paper_j_per_m: float | None
-    energy_paper_25nm_j: float | None
-    efficiency_paper_25nm_j_per_m: float | None
-    mechanical_energy_j: float
-    cost_of_transport: float | None
-    walking_cycle_s: float | None
-    angular_velocity_rad_s: float | None
-    actuated_joints: list[str]
-    actuated_sets: list[str]
-    terminated: str | None
-    sim_time_s: float
-
-    def to_dict(self) -> dict:
-        """JSON-safe dict (non-finite numbers become null)."""
-        out = {}
-        for k, v in self.__dict__.items():
-            out[k] = None if isinstance(v, float) and not math.isfinite(v) else v
-        return out
 
 
 class Episode:
@@ -87,6 +60,10 @@ class Episode:
         self, on_frame: FrameCallback | None = None, frame_every: int = 1, renderable: bool = False
     ) -> EpisodeResult:
         """Simulate; on_frame(t_s, world, q, dq, tau) is called every `frame_every` steps (and at t=0)."""
+        if self.config.physics.engine == "mujoco":
+            from ppdw_sim.mujoco_episode import run_mujoco
+
+            return run_mujoco(self.spec, self.config, on_frame, max(1, frame_every))
         world = World(self.spec, self.config.physics, renderable=renderable)
         try:
             return self._run(world, on_frame, max(1, frame_every))
@@ -193,35 +170,6 @@ class Episode:
         return self._result(com0, com, sim_time, work_abs, travel, len(osc_pos), cycle, terminated)
 
     def _result(self, com0, com, sim_time, work_abs, travel, n_osc, cycle, terminated) -> EpisodeResult:
-        cfg = self.config
-        finite = terminated != "unstable"
-        distance = float(com[0] - com0[0]) if finite else float("nan")
-        fitness = cfg.termination.fitness_on_termination if terminated else distance
-        mech = work_abs if finite else float("nan")
-        energy_paper = eff = energy_25 = eff_25 = cot = None
-        if cycle is not None and finite and sim_time > 0:
-            n_cycles = sim_time / cycle
-            energy_paper = 2.0 * math.pi * work_abs / n_cycles * cycle
-            energy_25 = 2.0 * math.pi * cfg.energy.paper_average_torque_nm * travel / n_cycles * cycle
-            per_cycle = distance / n_cycles
-            eff = energy_paper / per_cycle if per_cycle > 0 else None
-            eff_25 = energy_25 / per_cycle if per_cycle > 0 else None
-        if finite and distance > 0:
-            cot = mech / (self.spec.total_mass_kg * cfg.physics.gravity_m_s2 * distance)
-        ang = travel / max(1, n_osc) / sim_time if (cycle is not None and finite and sim_time > 0) else None
-        return EpisodeResult(
-            fitness=float(fitness),
-            distance_m=distance,
-            energy_paper_j=energy_paper,
-            efficiency_paper_j_per_m=eff,
-            energy_paper_25nm_j=energy_25,
-            efficiency_paper_25nm_j_per_m=eff_25,
-            mechanical_energy_j=mech,
-            cost_of_transport=cot,
-            walking_cycle_s=cycle,
-            angular_velocity_rad_s=ang,
-            actuated_joints=self.spec.actuated_joints,
-            actuated_sets=self.spec.actuated_sets,
-            terminated=terminated,
-            sim_time_s=round(sim_time, 9),
+        return episode_result(
+            self.spec, self.config, com0, com, sim_time, work_abs, travel, n_osc, cycle, terminated
         )

@@ -1,0 +1,140 @@
+"""WalkerSpec -> MJCF text: the same walker as urdf.py, for the MuJoCo engine.
+
+The same masses, principal inertias and inertial frames, box/cylinder geometry and joint axes as
+the URDF (urdf.py): body frames are world-aligned in the zero pose and sit at the parent joint, so
+each body position is a pure translation and each hinge axis is the world axis. The root link gets
+a free joint; fixed joints (controller None) are bodies without a joint (welded). Compliant joints
+are hinges with ``stiffness`` k (spring about angle 0); their damping is set on the compiled model
+by :mod:`ppdw_sim.mujoco_world` (it depends on the effective inertia, see docs/model.md).
+Oscillator joints get one general actuator each, ``force = ctrl - kp q - kv dq`` clamped to
++-oscillator_torque_limit_nm, whose ``kp``, ``kv`` and ``ctrl`` the world also sets.
+
+Only walker-ground contacts exist (no self-collision, as pybullet's URDF loading): walker geoms
+have contype 1 / conaffinity 0, the ground contype 0 / conaffinity 1. Sensors (read every step of
+an episode): the whole-body centre of mass (subtreecom of the root), every foot's centre of mass
+(framepos of the inertial frame), and per trunk link whether it touches the ground (contact found).
+"""
+
+from __future__ import annotations
+
+import math
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+from ppdw_sim.body import LinkSpec, WalkerSpec
+from ppdw_sim.config import PhysicsConfig
+from ppdw_sim.control import Compliance, Oscillator
+
+GROUND = "ground"
+
+
+def _f(x: float) -> str:
+    """Exact float text (repr), so the MJCF reproduces the spec bit for bit."""
+    return repr(float(x))
+
+
+def _vec(v) -> str:
+    return " ".join(_f(x) for x in v)
+
+
+def quaternion_wxyz(r: np.ndarray) -> tuple[float, float, float, float]:
+    """Unit quaternion (w, x, y, z) of a rotation matrix (Shepperd's method)."""
+    t = float(np.trace(r))
+    if t > 0.0:
+        s = 2.0 * math.sqrt(1.0 + t)
+        return 0.25 * s, (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s
+    i = int(np.argmax(np.diag(r)))
+    j, k = (i + 1) % 3, (i + 2) % 3
+    s = 2.0 * math.sqrt(max(0.0, 1.0 + r[i, i] - r[j, j] - r[k, k]))
+    q = [0.0, 0.0, 0.0, 0.0]
+    q[0] = (r[k, j] - r[j, k]) / s
+    q[1 + i] = 0.25 * s
+    q[1 + j] = (r[j, i] + r[i, j]) / s
+    q[1 + k] = (r[k, i] + r[i, k]) / s
+    return q[0], q[1], q[2], q[3]
+
+
+def _geom(link: LinkSpec, placement: str) -> str:
+    if link.shape == "box":
+        size = _vec(np.array(link.size_m) / 2.0)
+        kind = "box"
+    elif link.shape == "cylinder":
+        size = f"{_f(link.size_m[0])} {_f(link.size_m[1] / 2.0)}"
+        kind = "cylinder"
+    else:
+        raise ValueError(f"link {link.name}: unknown shape {link.shape!r}")
+    return f'<geom name={quoteattr(link.name)} type="{kind}" size="{size}" {placement}/>'
+
+
+def _body_xml(spec: WalkerSpec, link: LinkSpec, parent_frame: np.ndarray | None, indent: str) -> list[str]:
+    frame = spec.frame_origin(link.name)
+    pos = frame if parent_frame is None else frame - parent_frame
+    placement = (
+        f'pos="{_vec(np.array(link.center_m) - frame)}" quat="{_vec(quaternion_wxyz(link.rotation()))}"'
+    )
+    inertia = np.diag(link.local_inertia())
+    lines = [f'{indent}<body name={quoteattr(link.name)} pos="{_vec(pos)}">']
+    inner = indent + "  "
+    if parent_frame is None:
+        lines.append(f'{inner}<freejoint name="root"/>')
+    else:
+        joint = next(j for j in spec.joints if j.child == link.name)
+        ctrl = joint.controller
+        if ctrl is not None:
+            stiffness = ctrl.elasticity if isinstance(ctrl, Compliance) else 0.0
+            lines.append(
+                f'{inner}<joint name={quoteattr(joint.name)} type="hinge" axis="{_vec(joint.axis)}" '
+                f'range="{_f(-math.pi)} {_f(math.pi)}" stiffness="{_f(stiffness)}" damping="0"/>'
+            )
+    lines.append(f'{inner}<inertial {placement} mass="{_f(link.mass_kg)}" diaginertia="{_vec(inertia)}"/>')
+    lines.append(f"{inner}{_geom(link, placement)}")
+    for j in spec.joints:
+        if j.parent == link.name:
+            lines.extend(_body_xml(spec, spec.link(j.child), frame, inner))
+    lines.append(f"{indent}</body>")
+    return lines
+
+
+def to_mjcf(spec: WalkerSpec, physics: PhysicsConfig, model_name: str | None = None) -> str:
+    """MJCF XML text of a walker on the configured ground (slope, gravity, time step, friction)."""
+    name = model_name or f"ppdw_{spec.family}"
+    mu = _f(physics.friction)
+    slope = quaternion_wxyz(np.array([[math.cos(-physics.slope_rad), 0, math.sin(-physics.slope_rad)],
+                                      [0, 1, 0],
+                                      [-math.sin(-physics.slope_rad), 0, math.cos(-physics.slope_rad)]]))  # fmt: skip
+    out = [
+        f"<mujoco model={quoteattr(name)}>",
+        '  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>',
+        f'  <option timestep="{_f(physics.timestep_s)}" gravity="0 0 {_f(-physics.gravity_m_s2)}" '
+        'integrator="implicitfast" cone="pyramidal"><flag autoreset="disable"/></option>',
+        f'  <default><geom contype="1" conaffinity="0" condim="3" friction="{mu} 0 0"/></default>',
+        "  <worldbody>",
+        f'    <geom name="{GROUND}" type="plane" size="0 0 1" quat="{_vec(slope)}" contype="0" conaffinity="1"/>',
+    ]
+    out.extend(_body_xml(spec, spec.root, None, "    "))
+    out.append("  </worldbody>")
+    actuated = [j for j in spec.movable_joints if isinstance(j.controller, Oscillator)]
+    if actuated:
+        limit = _f(physics.oscillator_torque_limit_nm)
+        out.append("  <actuator>")
+        for j in actuated:
+            out.append(
+                f'    <general name={quoteattr(j.name)} joint={quoteattr(j.name)} gainprm="1" biastype="affine" '
+                f'biasprm="0 0 0" forcerange="-{limit} {limit}"/>'
+            )
+        out.append("  </actuator>")
+    out.append("  <sensor>")
+    out.append(f'    <subtreecom name="com" body={quoteattr(spec.root.name)}/>')
+    for foot in spec.feet:
+        out.append(
+            f'    <framepos name={quoteattr("com_" + foot)} objtype="body" objname={quoteattr(foot)}/>'
+        )
+    for link in spec.trunk_links:
+        out.append(
+            f'    <contact name={quoteattr("touch_" + link)} body1={quoteattr(link)} geom2="{GROUND}" '
+            'num="1" data="found"/>'
+        )
+    out.append("  </sensor>")
+    out.append("</mujoco>")
+    return "\n".join(out) + "\n"

@@ -1,0 +1,180 @@
+"""One evaluation of a walker in MuJoCo: the same result keys and terminations as episode.py.
+
+Compliant joints are passive (joint stiffness and damping inside MuJoCo) and the oscillators'
+targets are open-loop in time, so the controls of the whole episode are known in advance
+(mujoco_world.World.servo_ctrl) and the steps run in chunks of CHUNK_STEPS in a tight loop of
+``mj_step`` (``mujoco.rollout`` was tried: ~3 ms per call here, more than a chunk's steps). Every step's state (joint angles and velocities, base pose) and sensors (the
+COG, the feet's centres of mass, trunk-ground contacts) are stored, and the termination rules of
+episode.py are applied to each stored step in order, so an episode ends at the same step, with
+the same result, as checking after every step; the steps a chunk ran beyond it are discarded.
+With an on_frame callback the steps run one at a time instead (mj_step; mj_forward before each
+frame so the world's poses are those of the frame's time); both ways give bit-identical results.
+
+Per step k (t = k dt), in episode.py's order: "unstable" on any non-finite state or sensor,
+on_frame, "fell" when the COG height is below fall_height_ratio times its start, "crawled" when a
+trunk link touches the ground (termination.crawl_contact), "stuck" at the end of each window of
+stuck_window_s when no foot moved more than stuck_distance_m from where it was at the window's
+start. Energy: the torque the actuator applied during step k times the joint velocity after it.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import mujoco
+import numpy as np
+
+from ppdw_sim.body import WalkerSpec
+from ppdw_sim.config import ExperimentConfig
+from ppdw_sim.mujoco_world import World
+from ppdw_sim.outcome import EpisodeResult, episode_result
+
+log = logging.getLogger(__name__)
+
+CHUNK_STEPS = 25  # steps between termination checks (a check after a chunk covers each of its steps)
+
+
+class _Trace:
+    """The stored steps of one episode: state index k = 0 (start) .. steps."""
+
+    def __init__(self, world: World, steps: int) -> None:
+        m = world.model
+        self.q = np.full((steps + 1, m.nq), np.nan)
+        self.v = np.full((steps + 1, m.nv), np.nan)
+        self.sensors = np.full((steps + 1, m.nsensordata), np.nan)
+        self.q[0], self.v[0] = world.data.qpos, world.data.qvel
+        self.sensors[0] = world.data.sensordata
+
+
+def _sensor(model: mujoco.MjModel, name: str) -> slice:
+    i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, name)
+    adr = int(model.sensor_adr[i])
+    return slice(adr, adr + int(model.sensor_dim[i]))
+
+
+class _Rules:
+    """episode.py's termination rules, applied to stored steps (vectorised over a range of steps)."""
+
+    def __init__(self, world: World, config: ExperimentConfig, trace: _Trace) -> None:
+        term, m = config.termination, world.model
+        self.trace = trace
+        self.com = _sensor(m, "com")
+        self.feet = [_sensor(m, "com_" + f) for f in world.spec.feet]
+        self.touch = (
+            [_sensor(m, "touch_" + n).start for n in world.spec.trunk_links] if term.crawl_contact else []
+        )
+        self.fall_z = term.fall_height_ratio * float(trace.sensors[0, self.com][2])
+        self.stuck2 = term.stuck_distance_m**2
+        self.window = max(1, int(round(term.stuck_window_s / config.physics.timestep_s)))
+
+    def first(self, k1: int, k2: int) -> tuple[int, str | None]:
+        """The first step k in [k1, k2] that ends the episode and why, else (k2, None)."""
+        t = self.trace
+        rows = slice(k1, k2 + 1)
+        finite = np.isfinite(t.q[rows]).all(axis=1) & np.isfinite(t.v[rows]).all(axis=1)
+        finite &= np.isfinite(t.sensors[rows]).all(axis=1)
+        fell = t.sensors[rows, self.com.start + 2] < self.fall_z
+        crawl = (t.sensors[rows][:, self.touch] > 0).any(axis=1) if self.touch else np.zeros(len(fell), bool)
+        for i, k in enumerate(range(k1, k2 + 1)):
+            if not finite[i]:
+                return k, "unstable"
+            if fell[i]:
+                return k, "fell"
+            if crawl[i]:
+                return k, "crawled"
+            if k % self.window == 0 and self._stuck(k):
+                return k, "stuck"
+        return k2, None
+
+    def _stuck(self, k: int) -> bool:
+        s = self.trace.sensors
+        start = k - self.window
+        moved2 = 0.0
+        for foot in self.feet:
+            d = s[start + 1 : k + 1, foot] - s[start, foot]
+            moved2 = max(moved2, float((d * d).sum(axis=1).max()))
+        return moved2 <= self.stuck2
+
+
+def _integrals(world: World, trace: _Trace, ctrl: np.ndarray, k: int, dt: float) -> tuple[float, float]:
+    """(sum over oscillators and steps 1..k of |tau dq| dt (J), of |dq| dt (rad))."""
+    if not world.actuated or k == 0:
+        return 0.0, 0.0
+    m = world.model
+    joints = [world.joint_index[j.name] for j in world.actuated]
+    qa, va = m.jnt_qposadr[joints], m.jnt_dofadr[joints]
+    q_pre, v_pre, v = trace.q[:k, qa], trace.v[:k, va], trace.v[1 : k + 1, va]
+    limit = world.physics.oscillator_torque_limit_nm
+    explicit = ctrl[:k] - world.servo_kp * q_pre - world.servo_kv * v_pre
+    # MuJoCo clamps the force computed at the step's start; unclamped, its KV term is implicit
+    tau = np.where(
+        np.abs(explicit) > limit,
+        np.clip(explicit, -limit, limit),
+        ctrl[:k] - world.servo_kp * q_pre - world.servo_kv * v,
+    )
+    work = sum((np.abs(tau * v) * dt).ravel().tolist())
+    travel = sum((np.abs(v) * dt).ravel().tolist())
+    return work, travel
+
+
+def run_mujoco(
+    spec: WalkerSpec, config: ExperimentConfig, on_frame=None, frame_every: int = 1
+) -> EpisodeResult:
+    """Simulate one episode in MuJoCo; on_frame(t_s, world, q, dq, tau) as in episode.Episode.run."""
+    world = World(spec, config.physics)
+    dt = config.physics.timestep_s
+    steps = int(round(config.duration_s / dt))
+    ctrl = world.servo_ctrl(np.arange(1, steps + 1) * dt)
+    trace = _Trace(world, steps)
+    rules = _Rules(world, config, trace)
+    idx = [world.joint_index[j.name] for j in spec.movable_joints]
+    if on_frame:
+        on_frame(0.0, world, *world.joint_states(idx))
+        k, terminated = _run_stepwise(world, trace, rules, ctrl, steps, on_frame, frame_every, idx, dt)
+    else:
+        k, terminated = _run_chunked(world, trace, rules, ctrl, steps)
+    work, travel = _integrals(world, trace, ctrl, k, dt)
+    com = rules.com
+    world.close()
+    return episode_result(
+        spec, config, trace.sensors[0, com], trace.sensors[k, com], k * dt, work, travel,
+        len(world.actuated), spec.gait.cycle_s, terminated,
+    )  # fmt: skip
+
+
+def _run_stepwise(world, trace, rules, ctrl, steps, on_frame, frame_every, idx, dt):
+    m, d = world.model, world.data
+    for k in range(1, steps + 1):
+        d.ctrl[:] = ctrl[k - 1]
+        mujoco.mj_step(m, d)
+        mujoco.mj_forward(m, d)  # sensors and poses of state k (mj_step computed those of k - 1)
+        trace.q[k], trace.v[k], trace.sensors[k] = d.qpos, d.qvel, d.sensordata
+        _, why = rules.first(k, k)
+        if why != "unstable" and k % frame_every == 0:
+            on_frame(k * dt, world, *world.joint_states(idx))
+        if why is not None:
+            return k, why
+    return steps, None
+
+
+def _run_chunked(world, trace, rules, ctrl, steps):
+    m, d = world.model, world.data
+    step, q, v, sensors = mujoco.mj_step, trace.q, trace.v, trace.sensors
+    checked = 0  # steps 1..checked passed every rule
+    a = 0
+    while a < steps:
+        n = min(CHUNK_STEPS, steps - a)
+        for k in range(a + 1, a + n + 1):
+            d.ctrl[:] = ctrl[k - 1]
+            step(m, d)
+            q[k], v[k] = d.qpos, d.qvel
+            sensors[k - 1] = d.sensordata  # mj_step's sensors are those of the step's start
+        a += n
+        if a - 1 > checked:
+            k, why = rules.first(checked + 1, a - 1)
+            if why is not None:
+                return k, why
+            checked = a - 1
+    mujoco.mj_forward(m, d)
+    sensors[steps] = d.sensordata
+    return rules.first(checked + 1, steps)

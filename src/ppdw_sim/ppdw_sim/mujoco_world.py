@@ -1,0 +1,177 @@
+"""The MuJoCo world: the same ground, contacts and walker as physics.World, in MuJoCo.
+
+Built from the spec's MJCF (mjcf.py) and then completed on the compiled model, because three
+settings depend on the walker's mass distribution in its start pose:
+
+- ground contact: the config's spring K (N/m) and damper C (N s/m) are spread over the four
+  corner contacts a flat foot makes (K/4 and C/4 per contact point, so a flat box settles at
+  m g / K). MuJoCo's soft contact with constant impedance d (solimp dmin = dmax = CONTACT_IMPEDANCE)
+  and a negative solref (-s1, -s2) holds a resting pyramidal contact (friction mu) at a normal
+  force of 2 s1 / (mu^2 (1 + mu^2) (1 - d) w) per metre of penetration, w being the body's
+  translational inverse weight (body_invweight0, 1/kg) that MuJoCo's regulariser uses; so
+  s1 = K/4 * mu^2 (1 + mu^2) (1 - d) w / 2, and s2 likewise from C/4. MuJoCo integrates the
+  contact's reference dynamics explicitly, so for light links the damper is capped where it
+  would overshoot within one step: (1 - d) w h C_c <= CONTACT_DAMPING_STEP (and the spring where
+  (1 - d) w h^2 K_c > CONTACT_SPRING_STEP); pybullet's ERP/CFM contact is implicit and needs no cap.
+- compliant joints: MuJoCo joint stiffness k with joint damping solved implicitly (integrator
+  implicitfast). A joint the step resolves (omega h <= joint_model.STIFF_OMEGA_DT, omega =
+  sqrt(k / I), I = 1 / (M^-1)_jj at the start pose) gets damping c; an unresolved one gets
+  c + h k, which turns the explicit spring -k q into implicit Euler in position, -k (q + h v+):
+  v+ = (I v + h L - h k q) / (I + h c + h^2 k), joint_model's stiff form.
+- oscillators: pybullet's POSITION_CONTROL servo reaches v+ = v + kv (v* - v) + kp (q* - q) / h
+  within a step (kp = oscillator_position_gain, kv = oscillator_velocity_gain), never beyond, with
+  at most the torque limit. MuJoCo's actuator is force = ctrl - KP q - KV dq, clamped to
+  +-oscillator_torque_limit_nm, its KV term implicit while unclamped (explicit once clamped):
+  KV = n kv I / h, KP = n kp I / h^2, ctrl = KP q* + KV v*. Unclamped (kv = 1) that is
+  v+ = (v + n (v* + kp (q* - q) / h)) / (1 + n) (+ load terms): pybullet's step reached within
+  n / (1 + n). n = SERVO_STIFFNESS = 1: a clamped torque is applied for the whole step, and only
+  n <= 1 keeps it from overshooting the velocity it asked for (I is the smallest inertia the
+  joint shows), which with larger n made walkers chatter and diverge.
+
+World holds the same small interface the episode and on_frame consumers use (com,
+link_com_positions, link_frame_poses, joint_states, effective_inertias, step, close).
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from ppdw_sim.body import WalkerSpec
+from ppdw_sim.config import PhysicsConfig
+from ppdw_sim.control import Compliance, Oscillator
+from ppdw_sim.joint_model import STIFF_OMEGA_DT
+from ppdw_sim.mjcf import GROUND, to_mjcf
+
+CONTACT_IMPEDANCE = 0.5  # solimp d: 0.5 keeps the contact's transient close to the continuous spring-damper
+CONTACT_POINTS = 4  # the corner contacts of a flat foot: each gets K/4 and C/4
+CONTACT_DAMPING_STEP = 0.5  # cap on (1 - d) w h C_c: the contact damper's explicit velocity change per step
+CONTACT_SPRING_STEP = 0.25  # cap on (1 - d) w h^2 K_c
+SERVO_STIFFNESS = 1.0  # n: the oscillator servo's gains in units of I / h (see module doc)
+
+
+def inverse_mass_diagonal(model: mujoco.MjModel, data: mujoco.MjData, dofs: list[int]) -> list[float]:
+    """(M^-1)_jj (1/(kg m^2)) of the given dofs in data's current pose (mj_forward must have run)."""
+    out = []
+    for dof in dofs:
+        unit = np.zeros(model.nv)
+        unit[dof] = 1.0
+        x = np.zeros(model.nv)
+        mujoco.mj_solveM(model, data, x.reshape(1, -1), unit.reshape(1, -1))
+        out.append(float(x[dof]))
+    return out
+
+
+def contact_solref(physics: PhysicsConfig, inverse_weight: float, timestep_s: float) -> tuple[float, float]:
+    """The negative solref (-s1, -s2) of a walker geom on a body of that inverse weight (1/kg)."""
+    mu, d = physics.friction, CONTACT_IMPEDANCE
+    a = (1.0 - d) * inverse_weight  # the regularised contact's acceleration per unit force
+    k_c = min(physics.contact_stiffness_n_m / CONTACT_POINTS, CONTACT_SPRING_STEP / (a * timestep_s**2))
+    c_c = min(physics.contact_damping_n_s_m / CONTACT_POINTS, CONTACT_DAMPING_STEP / (a * timestep_s))
+    scale = max(mu * mu * (1.0 + mu * mu), 1e-9) * a / 2.0
+    return -k_c * scale, -c_c * scale
+
+
+class World:
+    """One MuJoCo model and data holding the ground and one walker; close() releases it."""
+
+    def __init__(self, spec: WalkerSpec, physics: PhysicsConfig) -> None:
+        self.spec = spec
+        self.physics = physics
+        self.model = mujoco.MjModel.from_xml_string(to_mjcf(spec, physics))
+        self.data = mujoco.MjData(self.model)
+        m, d, h = self.model, self.data, physics.timestep_s
+        self.ground = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, GROUND)
+        for g in range(m.ngeom):
+            if g != self.ground:
+                m.geom_solref[g] = contact_solref(physics, float(m.body_invweight0[m.geom_bodyid[g], 0]), h)
+                m.geom_solimp[g] = [CONTACT_IMPEDANCE, CONTACT_IMPEDANCE, 0.001, 0.5, 2.0]
+        m.geom_solmix[self.ground] = 0.0  # the walker geom's solref/solimp govern every contact
+        self.link_index = {
+            lk.name: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, lk.name) for lk in spec.links
+        }
+        self.joint_index = {
+            j.name: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j.name) for j in spec.movable_joints
+        }
+        self.masses = np.array([spec.link(name).mass_kg for name in self.link_index])
+        self.body_ids = list(self.link_index.values())
+        mujoco.mj_forward(m, d)
+        joints = spec.movable_joints
+        dofs = [int(m.jnt_dofadr[self.joint_index[j.name]]) for j in joints]
+        self.start_inertias = {
+            j.name: 1.0 / inv for j, inv in zip(joints, inverse_mass_diagonal(m, d, dofs), strict=True)
+        }
+        self.stiff: dict[str, bool] = {}
+        for j, dof in zip(joints, dofs, strict=True):
+            ctrl, inertia = j.controller, self.start_inertias[j.name]
+            if isinstance(ctrl, Compliance):
+                stiff = math.sqrt(ctrl.elasticity / inertia) * h > STIFF_OMEGA_DT
+                m.dof_damping[dof] = ctrl.viscosity + (h * ctrl.elasticity if stiff else 0.0)
+                self.stiff[j.name] = stiff
+        self.actuated = [j for j in joints if isinstance(j.controller, Oscillator)]
+        kp, kv = physics.oscillator_position_gain, physics.oscillator_velocity_gain
+        n = SERVO_STIFFNESS
+        self.servo_kp = np.array([n * kp * self.start_inertias[j.name] / h**2 for j in self.actuated])
+        self.servo_kv = np.array([n * kv * self.start_inertias[j.name] / h for j in self.actuated])
+        for a in range(len(self.actuated)):
+            m.actuator_biasprm[a, 1] = -self.servo_kp[a]
+            m.actuator_biasprm[a, 2] = -self.servo_kv[a]
+
+    def servo_ctrl(self, t_s: np.ndarray) -> np.ndarray:
+        """Actuator controls ctrl = KP q* + KV v* for the oscillators' targets at times t_s: (len(t_s), nu)."""
+        t = np.asarray(t_s, dtype=float)[:, None]
+        amp = np.array([j.controller.amplitude_rad for j in self.actuated])
+        omega = np.array([2.0 * math.pi / j.controller.cycle_s for j in self.actuated])
+        phase = np.array([j.controller.phase_rad for j in self.actuated])
+        arg = omega * t + phase
+        return self.servo_kp * amp * np.sin(arg) + self.servo_kv * amp * omega * np.cos(arg)
+
+    def joint_states(self, indices: list[int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Angles (rad), velocities (rad/s) and torques (N m: actuator plus spring-damper) of joints."""
+        m, d = self.model, self.data
+        qadr = [int(m.jnt_qposadr[i]) for i in indices]
+        vadr = [int(m.jnt_dofadr[i]) for i in indices]
+        tau = d.qfrc_actuator[vadr] + d.qfrc_passive[vadr]
+        return d.qpos[qadr].copy(), d.qvel[vadr].copy(), np.array(tau)
+
+    def link_com_positions(self) -> np.ndarray:
+        """World centre-of-mass position of every link (root first), shape (n_links, 3), in m."""
+        return self.data.xipos[self.body_ids].copy()
+
+    def link_frame_poses(self) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
+        """World pose (xyz m, quaternion xyzw) of every URDF link frame (= MuJoCo body frame)."""
+        d = self.data
+        out = {}
+        for name, b in self.link_index.items():
+            w, x, y, z = (float(v) for v in d.xquat[b])
+            out[name] = (tuple(float(v) for v in d.xpos[b]), (x, y, z, w))
+        return out
+
+    def effective_inertias(self, indices: list[int]) -> list[float]:
+        """Effective inertia (kg m^2) of each given joint in the current pose: 1 / (M^-1)_jj."""
+        dofs = [int(self.model.jnt_dofadr[i]) for i in indices]
+        return [1.0 / v for v in inverse_mass_diagonal(self.model, self.data, dofs)]
+
+    def com(self) -> np.ndarray:
+        """Whole-body centre of gravity (m)."""
+        return self.masses @ self.link_com_positions() / self.masses.sum()
+
+    def trunk_touches_ground(self) -> bool:
+        """True if a trunk link (WalkerSpec.trunk_links) is in contact with the ground now."""
+        trunk = {self.link_index[n] for n in self.spec.trunk_links}
+        m, d = self.model, self.data
+        for i in range(d.ncon):
+            g1, g2 = int(d.contact.geom1[i]), int(d.contact.geom2[i])
+            other = g2 if g1 == self.ground else g1 if g2 == self.ground else -1
+            if other >= 0 and int(m.geom_bodyid[other]) in trunk:
+                return True
+        return False
+
+    def step(self) -> None:
+        """Advance one time step."""
+        mujoco.mj_step(self.model, self.data)
+
+    def close(self) -> None:
+        """Nothing to release (model and data are garbage collected); kept for the shared interface."""
