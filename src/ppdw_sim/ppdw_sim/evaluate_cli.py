@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 
-from ppdw_sim.config import ConfigError, load_config
+from ppdw_sim.config import ENGINES, ConfigError, config_from_dict, load_config
 from ppdw_sim.evaluate import evaluate_loci
 from ppdw_sim.families import decode
 from ppdw_sim.genome import random_loci
@@ -30,6 +30,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.add_argument("--gif", help="render the walk to this animated GIF")
     ap.add_argument("--png", help="render a filmstrip PNG of the walk")
+    ap.add_argument("--engine", choices=ENGINES, help="physics engine (default: the config's physics.engine)")
     args = ap.parse_args(argv)
     try:
         config = load_config(args.config) if args.config else None
@@ -41,7 +42,13 @@ def main(argv: list[str] | None = None) -> int:
             if config is None:
                 ap.error("--random-seed needs --config")
             loci = random_loci(config.body, np.random.default_rng(args.random_seed)).tolist()
+        if args.engine:
+            data = config.to_dict()
+            data["physics"]["engine"] = args.engine
+            config = config_from_dict(data)
         if args.gif or args.png:
+            if config.physics.engine != "pybullet":
+                raise ConfigError("--gif/--png render with pybullet only (use --engine pybullet)")
             from ppdw_sim.render import render_walk
 
             result = render_walk(decode(config.body, loci, config.total_mass_kg), config, args.gif, args.png)

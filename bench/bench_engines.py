@@ -1,0 +1,70 @@
+"""Benchmark the two physics engines on the same random genomes of the exp2 config (6 s episodes):
+episodes/s of pybullet and MuJoCo with 1 and 2 worker processes, the ratio (issue 10's goal:
+MuJoCo >= 4x), and the projected wall time of the paper-scale exp2 (1,000,000 episodes) on 2 cores.
+
+    python bench/bench_engines.py [--episodes N] [--config configs/exp2_single_actuator.yaml]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+from ppdw_sim.config import config_from_dict, load_config
+from ppdw_sim.evaluate import evaluate_loci
+from ppdw_sim.genome import random_loci
+
+REPO = Path(__file__).resolve().parents[1]
+PAPER_EXP2_EPISODES = 1_000_000  # 30 seeds x 200 generations x ... (issue 10: 1e6 episodes of 6 s)
+
+
+def _batch(args: tuple[dict, list[list[float]]]) -> list[str | None]:
+    config, genomes = args
+    return [evaluate_loci(config, loci)["terminated"] for loci in genomes]
+
+
+def episodes_per_s(config: dict, genomes: list[list[float]], workers: int) -> float:
+    """Episodes per second over the genomes with that many worker processes (pool start excluded)."""
+    parts = [genomes[i::workers] for i in range(workers)]
+    with ProcessPoolExecutor(workers) as pool:
+        list(pool.map(_batch, [(config, p[:2]) for p in parts]))  # warm up (imports, first world)
+        start = time.perf_counter()
+        list(pool.map(_batch, [(config, p) for p in parts]))
+        return len(genomes) / (time.perf_counter() - start)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--episodes", type=int, default=60)
+    ap.add_argument("--config", default=str(REPO / "configs" / "exp2_single_actuator.yaml"))
+    args = ap.parse_args()
+    base = load_config(args.config)
+    rng = np.random.default_rng(2026)
+    genomes = [random_loci(base.body, rng).tolist() for _ in range(args.episodes)]
+    configs = {}
+    for engine in ("pybullet", "mujoco"):
+        d = base.to_dict()
+        d["physics"]["engine"] = engine
+        configs[engine] = config_from_dict(d).to_dict()
+    ends = {e: _batch((configs[e], genomes)) for e in configs}
+    for e, t in ends.items():
+        completed = sum(x is None for x in t)
+        print(f"{e}: {completed}/{len(t)} random genomes complete the {base.duration_s:g} s episode")
+    print(f"{'workers':>7} {'pybullet ep/s':>14} {'mujoco ep/s':>12} {'ratio':>6}")
+    rate = {}
+    for workers in (1, 2):
+        rate[workers] = {e: episodes_per_s(configs[e], genomes, workers) for e in configs}
+        r = rate[workers]
+        print(
+            f"{workers:7d} {r['pybullet']:14.1f} {r['mujoco']:12.1f} {r['mujoco'] / r['pybullet']:5.2f}x (goal >= 4x)"
+        )
+    for e in configs:
+        hours = PAPER_EXP2_EPISODES / rate[2][e] / 3600.0
+        print(f"paper-scale exp2 ({PAPER_EXP2_EPISODES:,} episodes) on 2 cores with {e}: {hours:.1f} h")
+
+
+if __name__ == "__main__":
+    main()
