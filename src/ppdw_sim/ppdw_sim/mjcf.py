@@ -6,8 +6,14 @@ each body position is a pure translation and each hinge axis is the world axis. 
 a free joint; fixed joints (controller None) are bodies without a joint (welded). Compliant joints
 are hinges with ``stiffness`` k (spring about angle 0); their damping is set on the compiled model
 by :mod:`ppdw_sim.mujoco_world` (it depends on the effective inertia, see docs/model.md).
-Oscillator joints get one general actuator each, ``force = ctrl - kp q - kv dq`` clamped to
-+-oscillator_torque_limit_nm, whose ``kp``, ``kv`` and ``ctrl`` the world also sets.
+Oscillator joints get pybullet's POSITION_CONTROL servo as a MuJoCo constraint: a world-attached
+*rotor* hinge (``rotor_<joint>``, armature SERVO_ROTOR_ARMATURE, so the servo's force does not move
+it) and a fixed tendon ``servo_<joint>`` = joint - rotor with frictionloss =
+oscillator_torque_limit_nm. Friction loss is a velocity constraint toward 0 with a bounded force,
+solved with the contacts: it drives the joint's velocity to the rotor's within a step
+(solreffriction (-1e-12, -1/h): damping 1/h, no spring, near-hard impedance SERVO_IMPEDANCE) with at most the torque limit.
+The episode sets the rotor's velocity to the servo's target velocity before every step
+(mujoco_world.World.set_servo).
 
 Only walker-ground contacts exist (no self-collision, as pybullet's URDF loading): walker geoms
 have contype 1 / conaffinity 0, the ground contype 0 / conaffinity 1. Sensors (read every step of
@@ -27,6 +33,9 @@ from ppdw_sim.config import PhysicsConfig
 from ppdw_sim.control import Compliance, Oscillator
 
 GROUND = "ground"
+ROTOR = "rotor_"  # + joint name: the servo rotor hinge of an oscillator joint
+SERVO_ROTOR_ARMATURE = 1e6  # kg m^2: the torque limit moves the rotor by < 1e-6 rad/s per step
+SERVO_IMPEDANCE = 0.9999  # solimpfriction d: the velocity constraint is met within 1e-4
 
 
 def _f(x: float) -> str:
@@ -113,17 +122,25 @@ def to_mjcf(spec: WalkerSpec, physics: PhysicsConfig, model_name: str | None = N
         f'    <geom name="{GROUND}" type="plane" size="0 0 1" quat="{_vec(slope)}" contype="0" conaffinity="1"/>',
     ]
     out.extend(_body_xml(spec, spec.root, None, "    "))
-    out.append("  </worldbody>")
     actuated = [j for j in spec.movable_joints if isinstance(j.controller, Oscillator)]
+    for j in actuated:
+        out.append(
+            f'    <body name={quoteattr(ROTOR + j.name)}><joint name={quoteattr(ROTOR + j.name)} type="hinge" '
+            f'armature="{_f(SERVO_ROTOR_ARMATURE)}"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body>'
+        )
+    out.append("  </worldbody>")
     if actuated:
         limit = _f(physics.oscillator_torque_limit_nm)
-        out.append("  <actuator>")
+        imp = _f(SERVO_IMPEDANCE)
+        out.append("  <tendon>")
         for j in actuated:
             out.append(
-                f'    <general name={quoteattr(j.name)} joint={quoteattr(j.name)} gainprm="1" biastype="affine" '
-                f'biasprm="0 0 0" forcerange="-{limit} {limit}"/>'
+                f'    <fixed name={quoteattr("servo_" + j.name)} frictionloss="{limit}" '
+                f'solreffriction="-1e-12 {_f(-1.0 / physics.timestep_s)}" solimpfriction="{imp} {imp} 0.001 0.5 2">'
+                f'<joint joint={quoteattr(j.name)} coef="1"/><joint joint={quoteattr(ROTOR + j.name)} coef="-1"/>'
+                "</fixed>"
             )
-        out.append("  </actuator>")
+        out.append("  </tendon>")
     out.append("  <sensor>")
     out.append(f'    <subtreecom name="com" body={quoteattr(spec.root.name)}/>')
     for foot in spec.feet:

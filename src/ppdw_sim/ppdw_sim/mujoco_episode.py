@@ -1,9 +1,9 @@
 """One evaluation of a walker in MuJoCo: the same result keys and terminations as episode.py.
 
 Compliant joints are passive (joint stiffness and damping inside MuJoCo) and the oscillators'
-targets are open-loop in time, so the controls of the whole episode are known in advance
-(mujoco_world.World.servo_ctrl) and the steps run in chunks of CHUNK_STEPS in a tight loop of
-``mj_step`` (``mujoco.rollout`` was tried: ~3 ms per call here, more than a chunk's steps). Every step's state (joint angles and velocities, base pose) and sensors (the
+targets are open-loop in time, so the servo plan of the whole episode is known in advance
+(mujoco_world.World.servo_plan; per step only the feedback term kp q / h is added, World.set_servo)
+and the steps run in chunks of CHUNK_STEPS in a tight loop of ``mj_step`` (``mujoco.rollout`` was tried: ~3 ms per call here, more than a chunk's steps). Every step's state (joint angles and velocities, base pose) and sensors (the
 COG, the feet's centres of mass, trunk-ground contacts) are stored, and the termination rules of
 episode.py are applied to each stored step in order, so an episode ends at the same step, with
 the same result, as checking after every step; the steps a chunk ran beyond it are discarded.
@@ -14,7 +14,8 @@ Per step k (t = k dt), in episode.py's order: "unstable" on any non-finite state
 on_frame, "fell" when the COG height is below fall_height_ratio times its start, "crawled" when a
 trunk link touches the ground (termination.crawl_contact), "stuck" at the end of each window of
 stuck_window_s when no foot moved more than stuck_distance_m from where it was at the window's
-start. Energy: the torque the actuator applied during step k times the joint velocity after it.
+start. Energy: the servo torque applied during step k (the servo constraint's force, as
+pybullet's motor torque) times the joint velocity after it.
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ class _Trace:
         self.q = np.full((steps + 1, m.nq), np.nan)
         self.v = np.full((steps + 1, m.nv), np.nan)
         self.sensors = np.full((steps + 1, m.nsensordata), np.nan)
+        self.tau = np.full((steps, len(world.actuated)), np.nan)  # servo torque of step k at row k - 1
         self.q[0], self.v[0] = world.data.qpos, world.data.qvel
         self.sensors[0] = world.data.sensordata
 
@@ -96,23 +98,12 @@ class _Rules:
         return moved2 <= self.stuck2
 
 
-def _integrals(world: World, trace: _Trace, ctrl: np.ndarray, k: int, dt: float) -> tuple[float, float]:
+def _integrals(world: World, trace: _Trace, k: int, dt: float) -> tuple[float, float]:
     """(sum over oscillators and steps 1..k of |tau dq| dt (J), of |dq| dt (rad))."""
     if not world.actuated or k == 0:
         return 0.0, 0.0
-    m = world.model
-    joints = [world.joint_index[j.name] for j in world.actuated]
-    qa, va = m.jnt_qposadr[joints], m.jnt_dofadr[joints]
-    q_pre, v_pre, v = trace.q[:k, qa], trace.v[:k, va], trace.v[1 : k + 1, va]
-    limit = world.physics.oscillator_torque_limit_nm
-    explicit = ctrl[:k] - world.servo_kp * q_pre - world.servo_kv * v_pre
-    # MuJoCo clamps the force computed at the step's start; unclamped, its KV term is implicit
-    tau = np.where(
-        np.abs(explicit) > limit,
-        np.clip(explicit, -limit, limit),
-        ctrl[:k] - world.servo_kp * q_pre - world.servo_kv * v,
-    )
-    work = sum((np.abs(tau * v) * dt).ravel().tolist())
+    v = trace.v[1 : k + 1, world.servo_vadr]
+    work = sum((np.abs(trace.tau[:k] * v) * dt).ravel().tolist())
     travel = sum((np.abs(v) * dt).ravel().tolist())
     return work, travel
 
@@ -124,16 +115,16 @@ def run_mujoco(
     world = World(spec, config.physics)
     dt = config.physics.timestep_s
     steps = int(round(config.duration_s / dt))
-    ctrl = world.servo_ctrl(np.arange(1, steps + 1) * dt)
+    plan = world.servo_plan(np.arange(1, steps + 1) * dt)
     trace = _Trace(world, steps)
     rules = _Rules(world, config, trace)
     idx = [world.joint_index[j.name] for j in spec.movable_joints]
     if on_frame:
         on_frame(0.0, world, *world.joint_states(idx))
-        k, terminated = _run_stepwise(world, trace, rules, ctrl, steps, on_frame, frame_every, idx, dt)
+        k, terminated = _run_stepwise(world, trace, rules, plan, steps, on_frame, frame_every, idx, dt)
     else:
-        k, terminated = _run_chunked(world, trace, rules, ctrl, steps)
-    work, travel = _integrals(world, trace, ctrl, k, dt)
+        k, terminated = _run_chunked(world, trace, rules, plan, steps)
+    work, travel = _integrals(world, trace, k, dt)
     com = rules.com
     world.close()
     return episode_result(
@@ -142,11 +133,12 @@ def run_mujoco(
     )  # fmt: skip
 
 
-def _run_stepwise(world, trace, rules, ctrl, steps, on_frame, frame_every, idx, dt):
+def _run_stepwise(world, trace, rules, plan, steps, on_frame, frame_every, idx, dt):
     m, d = world.model, world.data
     for k in range(1, steps + 1):
-        d.ctrl[:] = ctrl[k - 1]
+        world.set_servo(plan[k - 1])
         mujoco.mj_step(m, d)
+        trace.tau[k - 1] = world.servo_tau = world.servo_torques()
         mujoco.mj_forward(m, d)  # sensors and poses of state k (mj_step computed those of k - 1)
         trace.q[k], trace.v[k], trace.sensors[k] = d.qpos, d.qvel, d.sensordata
         _, why = rules.first(k, k)
@@ -157,16 +149,18 @@ def _run_stepwise(world, trace, rules, ctrl, steps, on_frame, frame_every, idx, 
     return steps, None
 
 
-def _run_chunked(world, trace, rules, ctrl, steps):
+def _run_chunked(world, trace, rules, plan, steps):
     m, d = world.model, world.data
-    step, q, v, sensors = mujoco.mj_step, trace.q, trace.v, trace.sensors
+    step, q, v, sensors, tau = mujoco.mj_step, trace.q, trace.v, trace.sensors, trace.tau
+    servo, servo_torques = world.set_servo, world.servo_torques
     checked = 0  # steps 1..checked passed every rule
     a = 0
     while a < steps:
         n = min(CHUNK_STEPS, steps - a)
         for k in range(a + 1, a + n + 1):
-            d.ctrl[:] = ctrl[k - 1]
+            servo(plan[k - 1])
             step(m, d)
+            tau[k - 1] = servo_torques()
             q[k], v[k] = d.qpos, d.qvel
             sensors[k - 1] = d.sensordata  # mj_step's sensors are those of the step's start
         a += n

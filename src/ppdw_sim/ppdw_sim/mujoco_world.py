@@ -1,6 +1,6 @@
 """The MuJoCo world: the same ground, contacts and walker as physics.World, in MuJoCo.
 
-Built from the spec's MJCF (mjcf.py) and then completed on the compiled model, because three
+Built from the spec's MJCF (mjcf.py) and then completed on the compiled model, because two
 settings depend on the walker's mass distribution in its start pose:
 
 - ground contact: the config's spring K (N/m) and damper C (N s/m) are spread over the four
@@ -18,15 +18,13 @@ settings depend on the walker's mass distribution in its start pose:
   sqrt(k / I), I = 1 / (M^-1)_jj at the start pose) gets damping c; an unresolved one gets
   c + h k, which turns the explicit spring -k q into implicit Euler in position, -k (q + h v+):
   v+ = (I v + h L - h k q) / (I + h c + h^2 k), joint_model's stiff form.
-- oscillators: pybullet's POSITION_CONTROL servo reaches v+ = v + kv (v* - v) + kp (q* - q) / h
-  within a step (kp = oscillator_position_gain, kv = oscillator_velocity_gain), never beyond, with
-  at most the torque limit. MuJoCo's actuator is force = ctrl - KP q - KV dq, clamped to
-  +-oscillator_torque_limit_nm, its KV term implicit while unclamped (explicit once clamped):
-  KV = n kv I / h, KP = n kp I / h^2, ctrl = KP q* + KV v*. Unclamped (kv = 1) that is
-  v+ = (v + n (v* + kp (q* - q) / h)) / (1 + n) (+ load terms): pybullet's step reached within
-  n / (1 + n). n = SERVO_STIFFNESS = 1: a clamped torque is applied for the whole step, and only
-  n <= 1 keeps it from overshooting the velocity it asked for (I is the smallest inertia the
-  joint shows), which with larger n made walkers chatter and diverge.
+- oscillators: pybullet's POSITION_CONTROL servo is a velocity constraint solved with the
+  contacts: within a step it drives the joint to v+ = v + kv (v* - v) + kp (q* - q) / h
+  (kp = oscillator_position_gain, kv = oscillator_velocity_gain, targets of the step's end) with at
+  most the torque limit. MuJoCo gets the same constraint (mjcf.py): a tendon joint - rotor with
+  frictionloss = the torque limit, and before every step :meth:`World.set_servo` sets the rotor's
+  velocity to that v+. The servo torque is the tendon's constraint force (minus the rotor's
+  qfrc_constraint, the rotor touching nothing else).
 
 World holds the same small interface the episode and on_frame consumers use (com,
 link_com_positions, link_frame_poses, joint_states, effective_inertias, step, close).
@@ -42,14 +40,13 @@ import numpy as np
 from ppdw_sim.body import WalkerSpec
 from ppdw_sim.config import PhysicsConfig
 from ppdw_sim.control import Compliance, Oscillator
-from ppdw_sim.joint_model import STIFF_OMEGA_DT
-from ppdw_sim.mjcf import GROUND, to_mjcf
+from ppdw_sim.joint_model import regime
+from ppdw_sim.mjcf import GROUND, ROTOR, to_mjcf
 
 CONTACT_IMPEDANCE = 0.5  # solimp d: 0.5 keeps the contact's transient close to the continuous spring-damper
 CONTACT_POINTS = 4  # the corner contacts of a flat foot: each gets K/4 and C/4
 CONTACT_DAMPING_STEP = 0.5  # cap on (1 - d) w h C_c: the contact damper's explicit velocity change per step
 CONTACT_SPRING_STEP = 0.25  # cap on (1 - d) w h^2 K_c
-SERVO_STIFFNESS = 1.0  # n: the oscillator servo's gains in units of I / h (see module doc)
 
 
 def inverse_mass_diagonal(model: mujoco.MjModel, data: mujoco.MjData, dofs: list[int]) -> list[float]:
@@ -72,6 +69,13 @@ def contact_solref(physics: PhysicsConfig, inverse_weight: float, timestep_s: fl
     c_c = min(physics.contact_damping_n_s_m / CONTACT_POINTS, CONTACT_DAMPING_STEP / (a * timestep_s))
     scale = max(mu * mu * (1.0 + mu * mu), 1e-9) * a / 2.0
     return -k_c * scale, -c_c * scale
+
+
+def compliant_damping(joint: Compliance, inertia_kg_m2: float, timestep_s: float) -> tuple[float, bool]:
+    """MuJoCo joint damping (N m s/rad) of a compliant joint of that effective inertia, and whether it
+    is stiff: c, or c + h k where the step does not resolve the spring (implicit Euler in position)."""
+    stiff = regime(joint, inertia_kg_m2, timestep_s).stiff
+    return joint.viscosity + (timestep_s * joint.elasticity if stiff else 0.0), stiff
 
 
 class World:
@@ -105,36 +109,50 @@ class World:
         }
         self.stiff: dict[str, bool] = {}
         for j, dof in zip(joints, dofs, strict=True):
-            ctrl, inertia = j.controller, self.start_inertias[j.name]
-            if isinstance(ctrl, Compliance):
-                stiff = math.sqrt(ctrl.elasticity / inertia) * h > STIFF_OMEGA_DT
-                m.dof_damping[dof] = ctrl.viscosity + (h * ctrl.elasticity if stiff else 0.0)
-                self.stiff[j.name] = stiff
+            if isinstance(j.controller, Compliance):
+                m.dof_damping[dof], self.stiff[j.name] = compliant_damping(
+                    j.controller, self.start_inertias[j.name], h
+                )
         self.actuated = [j for j in joints if isinstance(j.controller, Oscillator)]
-        kp, kv = physics.oscillator_position_gain, physics.oscillator_velocity_gain
-        n = SERVO_STIFFNESS
-        self.servo_kp = np.array([n * kp * self.start_inertias[j.name] / h**2 for j in self.actuated])
-        self.servo_kv = np.array([n * kv * self.start_inertias[j.name] / h for j in self.actuated])
-        for a in range(len(self.actuated)):
-            m.actuator_biasprm[a, 1] = -self.servo_kp[a]
-            m.actuator_biasprm[a, 2] = -self.servo_kv[a]
+        act = [self.joint_index[j.name] for j in self.actuated]
+        rotors = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, ROTOR + j.name) for j in self.actuated]
+        self.servo_qadr = np.array([int(m.jnt_qposadr[i]) for i in act], dtype=int)
+        self.servo_vadr = np.array([int(m.jnt_dofadr[i]) for i in act], dtype=int)
+        self.rotor_vadr = np.array([int(m.jnt_dofadr[i]) for i in rotors], dtype=int)
+        self.servo_kv = physics.oscillator_velocity_gain
+        self.servo_kp_h = physics.oscillator_position_gain / h  # 1/s
+        self.servo_tau = np.zeros(len(self.actuated))  # N m: the servo torques of the last step
 
-    def servo_ctrl(self, t_s: np.ndarray) -> np.ndarray:
-        """Actuator controls ctrl = KP q* + KV v* for the oscillators' targets at times t_s: (len(t_s), nu)."""
+    def servo_plan(self, t_s: np.ndarray) -> np.ndarray:
+        """kv v*(t) + kp q*(t) / h (rad/s) of the oscillators at the step-end times t_s: (len(t_s), n)."""
         t = np.asarray(t_s, dtype=float)[:, None]
         amp = np.array([j.controller.amplitude_rad for j in self.actuated])
         omega = np.array([2.0 * math.pi / j.controller.cycle_s for j in self.actuated])
         phase = np.array([j.controller.phase_rad for j in self.actuated])
         arg = omega * t + phase
-        return self.servo_kp * amp * np.sin(arg) + self.servo_kv * amp * omega * np.cos(arg)
+        return self.servo_kv * amp * omega * np.cos(arg) + self.servo_kp_h * amp * np.sin(arg)
+
+    def set_servo(self, plan_row: np.ndarray) -> None:
+        """Before a step: rotor velocities = the servo targets v + kv (v* - v) + kp (q* - q) / h."""
+        d = self.data
+        target = plan_row - self.servo_kp_h * d.qpos[self.servo_qadr]
+        if self.servo_kv != 1.0:
+            target += (1.0 - self.servo_kv) * d.qvel[self.servo_vadr]
+        d.qvel[self.rotor_vadr] = target
+
+    def servo_torques(self) -> np.ndarray:
+        """The servo torques (N m) of the oscillators during the last mj_step (read before any mj_forward)."""
+        return -self.data.qfrc_constraint[self.rotor_vadr]
 
     def joint_states(self, indices: list[int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Angles (rad), velocities (rad/s) and torques (N m: actuator plus spring-damper) of joints."""
+        """Angles (rad), velocities (rad/s) and torques (N m: servo plus spring-damper) of joints."""
         m, d = self.model, self.data
         qadr = [int(m.jnt_qposadr[i]) for i in indices]
         vadr = [int(m.jnt_dofadr[i]) for i in indices]
-        tau = d.qfrc_actuator[vadr] + d.qfrc_passive[vadr]
-        return d.qpos[qadr].copy(), d.qvel[vadr].copy(), np.array(tau)
+        tau = np.array(d.qfrc_passive[vadr])
+        servo = dict(zip(self.servo_vadr.tolist(), self.servo_tau.tolist(), strict=True))
+        tau += np.array([servo.get(v, 0.0) for v in vadr])
+        return d.qpos[qadr].copy(), d.qvel[vadr].copy(), tau
 
     def link_com_positions(self) -> np.ndarray:
         """World centre-of-mass position of every link (root first), shape (n_links, 3), in m."""
