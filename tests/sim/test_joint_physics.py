@@ -1,7 +1,9 @@
 """The compliant joint against physics: the analytic damped oscillator, static loads, energy.
 
-Every run goes through ppdw_sim.joint_response.simulate_joint: one pybullet link on a hinge driven
-by joint_model.CompliantJoints, the code path the walkers use.
+Every run goes through ppdw_sim.joint_response.simulate_joint, in both engines (the `engine`
+fixture): one pybullet link on a hinge driven by joint_model.CompliantJoints, or one MuJoCo hinge
+with the walkers' stiffness/damping mapping (mujoco_world.compliant_damping); the code paths the
+walkers use. The analytic checks are the same for both.
 """
 
 from __future__ import annotations
@@ -25,6 +27,12 @@ def analytic_angle(k: float, c: float, inertia: float, t: np.ndarray) -> np.ndar
     return Q0 * np.exp(-s * t) * (np.cos(wd * t) + s / wd * np.sin(wd * t))
 
 
+@pytest.fixture(params=["pybullet", "mujoco"])
+def engine(request) -> str:
+    """The physics engine a test runs in."""
+    return request.param
+
+
 def run(k: float, c: float, inertia: float, duration: float = 3.0, **kw):
     r = simulate_joint(k, c, inertia, kw.pop("angle0", Q0), duration, **kw)
     return np.array(r.t_s), np.array(r.angle_rad), np.array(r.velocity_rad_s), r
@@ -44,9 +52,9 @@ RESOLVED = [
 
 
 @pytest.mark.parametrize(("k", "c", "inertia"), RESOLVED)
-def test_resolved_joint_is_the_analytic_damped_oscillator(k, c, inertia):
+def test_resolved_joint_is_the_analytic_damped_oscillator(k, c, inertia, engine):
     assert math.sqrt(k / inertia) * H <= 0.5
-    t, q, _v, r = run(k, c, inertia)
+    t, q, _v, r = run(k, c, inertia, engine=engine)
     assert r.regime == "resolved" and r.inertia_kg_m2 == pytest.approx(inertia, rel=1e-9)
     ref = analytic_angle(k, c, inertia, t)
 
@@ -64,29 +72,29 @@ def test_resolved_joint_is_the_analytic_damped_oscillator(k, c, inertia):
     assert np.abs(q[last]).max() == pytest.approx(np.abs(ref[last]).max(), rel=0.15)
 
 
-def test_the_issue_case_keeps_the_physical_amplitude():
+def test_the_issue_case_keeps_the_physical_amplitude(engine):
     """k 50, c 0.01, I 0.053, 0.3 rad: the old velocity-motor model kept 8 % after 3 s."""
-    t, q, _v, _r = run(50.0, 0.01, 0.053)
+    t, q, _v, _r = run(50.0, 0.01, 0.053, engine=engine)
     envelope = Q0 * math.exp(-0.01 / (2 * 0.053) * 3.0)  # e^(-c t / 2I): 75 % of Q0
     assert np.abs(q[t >= 2.8]).max() == pytest.approx(envelope, rel=0.05)
 
 
 @pytest.mark.parametrize("k", [1.0, 10.0, 100.0, 1e3, 1e4])
 @pytest.mark.parametrize("inertia", [0.005, 0.05, 0.5])
-def test_constant_load_settles_at_load_over_k(k, inertia):
+def test_constant_load_settles_at_load_over_k(k, inertia, engine):
     load = 2.0
     c = 2.0 * math.sqrt(k * inertia)  # critically damped: settles within the run
-    t, q, _v, r = run(k, c, inertia, duration=20.0, angle0=0.0, load_nm=load)
+    t, q, _v, r = run(k, c, inertia, duration=20.0, angle0=0.0, load_nm=load, engine=engine)
     assert q[-1] == pytest.approx(load / k, rel=0.05)
     assert np.abs(q[t >= 18.0] - load / k).max() <= 0.05 * load / k
     assert r.regime in ("resolved", "viscous", "stiff")
 
 
 @pytest.mark.parametrize("c", [1.0, 100.0, 1e4])
-def test_loaded_damper_creeps_at_load_over_c(c):
+def test_loaded_damper_creeps_at_load_over_c(c, engine):
     """A loaded viscous joint moves at L / c, also where c h / I >> 1 (it neither collapses nor freezes)."""
     load, inertia = 2.0, 0.05
-    t, q, v, r = run(0.0, c, inertia, duration=2.0, angle0=0.0, load_nm=load)
+    t, q, v, r = run(0.0, c, inertia, duration=2.0, angle0=0.0, load_nm=load, engine=engine)
     assert r.regime == ("viscous" if c * H / inertia >= 1 else "resolved")
     assert v[-1] == pytest.approx(load / c, rel=0.02)
 
@@ -98,8 +106,8 @@ GRID_I = [0.001, 0.05, 1.0]  # the walkers' effective joint inertias lie within 
 @pytest.mark.parametrize("inertia", GRID_I)
 @pytest.mark.parametrize("k", GRID_KC)
 @pytest.mark.parametrize("c", GRID_KC)
-def test_a_passive_joint_never_gains_energy(k, c, inertia):
-    t, q, v, r = run(k, c, inertia, duration=2.0)
+def test_a_passive_joint_never_gains_energy(k, c, inertia, engine):
+    t, q, v, r = run(k, c, inertia, duration=2.0, engine=engine)
     assert np.isfinite(q).all() and np.isfinite(v).all()
     if r.regime == "resolved":
         # symplectic Euler conserves H = I v^2/2 + k q^2/2 - h k q v/2 exactly; damping only lowers it
@@ -116,11 +124,11 @@ def test_a_passive_joint_never_gains_energy(k, c, inertia):
 
 
 @pytest.mark.parametrize(("k", "c"), [(1e4, 1e-2), (1e3, 1.0), (1e4, 1e4), (1.0, 1e4)])
-def test_unresolved_joints_are_stiff_or_locked_and_deterministic(k, c):
+def test_unresolved_joints_are_stiff_or_locked_and_deterministic(k, c, engine):
     inertia = 0.005
-    t, q, v, r = run(k, c, inertia, duration=1.0)
+    t, q, v, r = run(k, c, inertia, duration=1.0, engine=engine)
     assert r.regime in ("stiff", "viscous")
-    again = run(k, c, inertia, duration=1.0)
+    again = run(k, c, inertia, duration=1.0, engine=engine)
     assert np.array_equal(q, again[1]) and np.array_equal(v, again[2])
     if c * c < 4 * k * inertia * 100:  # stiff, not strongly overdamped: back at rest within steps
         assert r.regime == "stiff" and np.abs(q[t >= 0.2]).max() < 0.01 * Q0
@@ -130,8 +138,10 @@ def test_unresolved_joints_are_stiff_or_locked_and_deterministic(k, c):
 
 
 @pytest.mark.parametrize(("c", "inertia"), [(0.01, 0.05), (0.05, 0.05), (0.1, 0.5), (0.002, 0.001)])
-def test_damper_decays_as_exp_minus_c_t_over_i(c, inertia):
-    t, _q, v, _r = run(1e-6, c, inertia, duration=3.0 * inertia / c, angle0=0.0, velocity0_rad_s=1.0)
+def test_damper_decays_as_exp_minus_c_t_over_i(c, inertia, engine):
+    t, _q, v, _r = run(
+        1e-6, c, inertia, duration=3.0 * inertia / c, angle0=0.0, velocity0_rad_s=1.0, engine=engine
+    )
     ref = np.exp(-c * t / inertia)
     assert np.abs(v - ref).max() < 0.02
 
@@ -164,7 +174,7 @@ def test_joint_model_commands_are_the_documented_forms():
 @pytest.mark.parametrize(
     ("kw", "match"),
     [({"inertia_kg_m2": 0.0}, "inertia"), ({"elasticity": -1.0}, "elasticity"), ({"duration_s": 0.0}, "duration"),
-     ({"viscosity": float("nan")}, "viscosity"), ({"timestep_s": 0.5}, "timestep")],
+     ({"viscosity": float("nan")}, "viscosity"), ({"timestep_s": 0.5}, "timestep"), ({"engine": "ode"}, "engine")],
 )  # fmt: skip
 def test_bad_arguments_are_refused_by_name(kw, match):
     args = {"elasticity": 1.0, "viscosity": 1.0, "inertia_kg_m2": 0.05, "angle0_rad": 0.1, "duration_s": 1.0}

@@ -81,3 +81,16 @@ def test_bad_arguments_give_a_clear_error_and_a_nonzero_exit(args, match):
 def test_missing_required_argument_is_refused():
     out = run("--elasticity", "1")
     assert out.returncode != 0 and "required" in out.stderr
+
+
+def test_engine_mujoco_prints_the_same_json_as_the_in_process_mujoco_rig():
+    out = run(*ARGS, "--engine", "mujoco", "--json")
+    assert out.returncode == 0, out.stderr
+    rec = json.loads(out.stdout)
+    assert set(rec) == {"t_s", "angle_rad", "velocity_rad_s", "regime", "inertia_kg_m2"}
+    assert len(rec["t_s"]) == 301 and rec["regime"] == "resolved"
+    ref = simulate_joint(50.0, 0.01, 0.053, 0.3, 3.0, engine="mujoco")
+    assert rec["angle_rad"] == ref.angle_rad and rec["velocity_rad_s"] == ref.velocity_rad_s
+    assert rec["inertia_kg_m2"] == pytest.approx(0.053, rel=1e-9)
+    bad = run(*ARGS, "--engine", "ode")
+    assert bad.returncode != 0 and "engine" in bad.stderr

@@ -1,7 +1,8 @@
 """`ros2 run ppdw_sim joint_response`: one compliant joint through the walkers' joint model.
 
 A single link of moment of inertia I about its hinge, zero gravity, no contact, an optional
-constant load torque; prints the angle and velocity at every step (``--json``: one JSON object
+constant load torque, in pybullet (default) or MuJoCo (``--engine mujoco``, the walkers' MuJoCo
+joint mapping); prints the angle and velocity at every step (``--json``: one JSON object
 with arrays t_s, angle_rad, velocity_rad_s plus the regime and the effective inertia used).
 """
 
@@ -12,6 +13,7 @@ import json
 import math
 import sys
 
+from ppdw_sim.config import ENGINES
 from ppdw_sim.joint_response import simulate_joint
 
 
@@ -36,12 +38,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--duration", type=_number, required=True, help="simulated time, s")
     ap.add_argument("--load-nm", type=_number, default=0.0, help="constant load torque about the hinge, N m")
     ap.add_argument("--timestep", type=_number, default=0.01, help="time step, s (default 0.01)")
+    ap.add_argument("--engine", choices=ENGINES, default="pybullet", help="physics engine (default pybullet)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     args = ap.parse_args(argv)
     try:
         response = simulate_joint(
             args.elasticity, args.viscosity, args.inertia, args.angle0, args.duration,
-            load_nm=args.load_nm, velocity0_rad_s=args.velocity0, timestep_s=args.timestep,
+            load_nm=args.load_nm, velocity0_rad_s=args.velocity0, timestep_s=args.timestep, engine=args.engine,
         )  # fmt: skip
     except ValueError as exc:
         print(f"joint_response: error: {exc}", file=sys.stderr)
