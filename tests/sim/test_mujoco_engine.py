@@ -5,7 +5,6 @@ the ground spring, compliant joints under load, determinism, and a cross-engine 
 from __future__ import annotations
 
 import json
-import math
 import subprocess
 import sys
 from pathlib import Path
@@ -65,10 +64,12 @@ def _box() -> WalkerSpec:
     return WalkerSpec("box", (box, lid), (joint,), ("box",))
 
 
-@pytest.mark.parametrize(("engine", "rel"), [("mujoco", 0.2), ("pybullet", 0.5)])
-def test_a_20_kg_box_settles_about_as_deep_as_the_ground_spring_predicts(engine, rel):
-    """m g / k = 20 * 9.8 / 5000 = 0.039 m: MuJoCo within 20 % (measured 0.039 m); pybullet's ERP/CFM
-    contact settles this box at 0.0215 m (measured), within 50 %."""
+@pytest.mark.parametrize("engine", ["pybullet", "mujoco"])
+def test_a_20_kg_box_settles_about_as_deep_as_the_ground_spring_predicts(engine):
+    """Bullet's contact point has the link's and the ground's springs in series (K/2) and their
+    dampers in parallel (2 C); on its 4 corners a 20 kg box settles at m g / (4 K/2) = 0.0196 m.
+    Measured at 6 s: pybullet 0.0215 m, MuJoCo 0.018 m (still creeping in, time constant
+    C_c / K_c = 2.4 s): both within 15 %."""
     config = config_from_dict(
         {"name": "box", "body": "biped", "duration_s": 6.0, "physics": {"engine": engine},
          "termination": {"stuck_window_s": 100.0, "fall_height_ratio": 0.01}}
@@ -78,7 +79,7 @@ def test_a_20_kg_box_settles_about_as_deep_as_the_ground_spring_predicts(engine,
         on_frame=lambda t, w, q, dq, tau: heights.append(float(w.link_com_positions()[0][2]))
     )
     depth = 0.1 - heights[-1]
-    assert depth == pytest.approx(20.0 * 9.8 / 5000.0, rel=rel), depth
+    assert depth == pytest.approx(20.0 * 9.8 / (4 * 5000.0 / 2), rel=0.15), depth
     assert abs(heights[-1] - heights[-50]) < 1e-3  # settled
 
 
@@ -137,17 +138,20 @@ def test_bit_identical_in_two_fresh_processes():
     assert results[0] == results[1] == evaluate_loci(cfg("ppdw_quadruped"), PPDW_QUAD_WALKER)
 
 
-CROSS_ENGINE_REL = 0.6  # an easy walker keeps its distance across engines within 60 % (measured: see docs)
+CROSS_ENGINE_RATIO = (
+    0.5,
+    2.0,
+)  # MuJoCo / pybullet distance: keeps at least half (the issue's cross-engine rule)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="measured: PPDW_QUAD_WALKER walks +0.29 m in pybullet, -0.11 m in MuJoCo"
-)
 def test_an_easy_walker_walks_forward_in_both_engines():
-    """The ppdw_quadruped walker of sim_fixtures walks forward for the whole episode in both engines."""
+    """The ppdw_quadruped walker of sim_fixtures completes its 10 s episode walking forward in both
+    engines, and MuJoCo keeps at least half its pybullet distance (measured: pybullet 0.295 m,
+    MuJoCo 0.166 m, ratio 0.56; docs/model.md has why they differ)."""
     pb = evaluate_loci(cfg("ppdw_quadruped", engine="pybullet"), PPDW_QUAD_WALKER)
     mj = evaluate_loci(cfg("ppdw_quadruped"), PPDW_QUAD_WALKER)
     assert pb["terminated"] is None and mj["terminated"] is None
     assert pb["distance_m"] > 0.05 and mj["distance_m"] > 0.05
-    assert mj["distance_m"] == pytest.approx(pb["distance_m"], rel=CROSS_ENGINE_REL), (pb, mj)
-    assert math.isfinite(mj["mechanical_energy_j"]) and mj["mechanical_energy_j"] > 0
+    low, high = CROSS_ENGINE_RATIO
+    assert low <= mj["distance_m"] / pb["distance_m"] <= high, (pb, mj)
+    assert mj["mechanical_energy_j"] == pytest.approx(pb["mechanical_energy_j"], rel=0.5)

@@ -3,16 +3,18 @@
 Built from the spec's MJCF (mjcf.py) and then completed on the compiled model, because two
 settings depend on the walker's mass distribution in its start pose:
 
-- ground contact: the config's spring K (N/m) and damper C (N s/m) are spread over the four
-  corner contacts a flat foot makes (K/4 and C/4 per contact point, so a flat box settles at
-  m g / K). MuJoCo's soft contact with constant impedance d (solimp dmin = dmax = CONTACT_IMPEDANCE)
-  and a negative solref (-s1, -s2) holds a resting pyramidal contact (friction mu) at a normal
-  force of 2 s1 / (mu^2 (1 + mu^2) (1 - d) w) per metre of penetration, w being the body's
-  translational inverse weight (body_invweight0, 1/kg) that MuJoCo's regulariser uses; so
-  s1 = K/4 * mu^2 (1 + mu^2) (1 - d) w / 2, and s2 likewise from C/4. MuJoCo integrates the
-  contact's reference dynamics explicitly, so for light links the damper is capped where it
-  would overshoot within one step: (1 - d) w h C_c <= CONTACT_DAMPING_STEP (and the spring where
-  (1 - d) w h^2 K_c > CONTACT_SPRING_STEP); pybullet's ERP/CFM contact is implicit and needs no cap.
+- ground contact, as Bullet combines it: physics.contact_stiffness_n_m K and
+  contact_damping_n_s_m C are set on the ground and on every walker link (pybullet's
+  changeDynamics), and Bullet's contact point gets the two springs in series and the two dampers
+  in parallel, K_c = K/2 and C_c = 2 C (btManifoldResult::calculateCombinedContactStiffness /
+  ...Damping), solved implicitly (ERP = h K_c / (h K_c + C_c), CFM = 1 / (h K_c + C_c)). MuJoCo's
+  soft constraint with impedance d, direct solref (-s1, -s2) and effective contact mass m (1/kg:
+  w' = w mu^2 (1 + mu^2) / 2, w = the body's body_invweight0) steps the contact velocity as
+  v+ = v (1 - h s2) + h (1 - d) a0 - h s1 r; that is the implicit spring-damper
+  v+ = (m v + h m a0 - h K_c r) / (m + h C_c + h^2 K_c) exactly when
+  d = x / (1 + x), x = (h C_c + h^2 K_c) w', s1 = K_c (1 - d) w', s2 = (C_c + h K_c) (1 - d) w'
+  (:func:`contact_solref`): stable for any K and C (h s2 = d < 1), and a flat box on its four
+  corners settles at m g / (4 K_c) = m g / (2 K), sinking with the time constant C_c / K_c.
 - compliant joints: MuJoCo joint stiffness k with joint damping solved implicitly (integrator
   implicitfast). A joint the step resolves (omega h <= joint_model.STIFF_OMEGA_DT, omega =
   sqrt(k / I), I = 1 / (M^-1)_jj at the start pose) gets damping c; an unresolved one gets
@@ -43,10 +45,8 @@ from ppdw_sim.control import Compliance, Oscillator
 from ppdw_sim.joint_model import regime
 from ppdw_sim.mjcf import GROUND, ROTOR, to_mjcf
 
-CONTACT_IMPEDANCE = 0.5  # solimp d: 0.5 keeps the contact's transient close to the continuous spring-damper
-CONTACT_POINTS = 4  # the corner contacts of a flat foot: each gets K/4 and C/4
-CONTACT_DAMPING_STEP = 0.5  # cap on (1 - d) w h C_c: the contact damper's explicit velocity change per step
-CONTACT_SPRING_STEP = 0.25  # cap on (1 - d) w h^2 K_c
+CONTACT_STIFFNESS_SHARE = 0.5  # K_c / K: the link's and the ground's springs in series (Bullet)
+CONTACT_DAMPING_SHARE = 2.0  # C_c / C: the link's and the ground's dampers in parallel (Bullet)
 
 
 def inverse_mass_diagonal(model: mujoco.MjModel, data: mujoco.MjData, dofs: list[int]) -> list[float]:
@@ -61,14 +61,18 @@ def inverse_mass_diagonal(model: mujoco.MjModel, data: mujoco.MjData, dofs: list
     return out
 
 
-def contact_solref(physics: PhysicsConfig, inverse_weight: float, timestep_s: float) -> tuple[float, float]:
-    """The negative solref (-s1, -s2) of a walker geom on a body of that inverse weight (1/kg)."""
-    mu, d = physics.friction, CONTACT_IMPEDANCE
-    a = (1.0 - d) * inverse_weight  # the regularised contact's acceleration per unit force
-    k_c = min(physics.contact_stiffness_n_m / CONTACT_POINTS, CONTACT_SPRING_STEP / (a * timestep_s**2))
-    c_c = min(physics.contact_damping_n_s_m / CONTACT_POINTS, CONTACT_DAMPING_STEP / (a * timestep_s))
-    scale = max(mu * mu * (1.0 + mu * mu), 1e-9) * a / 2.0
-    return -k_c * scale, -c_c * scale
+def contact_solref(
+    physics: PhysicsConfig, inverse_weight: float, timestep_s: float
+) -> tuple[tuple[float, float], float]:
+    """((-s1, -s2) direct solref, impedance d) of a walker geom on a body of that inverse weight (1/kg):
+    the implicit spring-damper K_c, C_c per contact point (module doc)."""
+    mu, h = physics.friction, timestep_s
+    w = inverse_weight * max(mu * mu * (1.0 + mu * mu), 1e-9) / 2.0
+    k_c = CONTACT_STIFFNESS_SHARE * physics.contact_stiffness_n_m
+    c_c = CONTACT_DAMPING_SHARE * physics.contact_damping_n_s_m
+    x = (h * c_c + h * h * k_c) * w
+    d = min(max(x / (1.0 + x), 1e-4), 0.9999)
+    return (-k_c * (1.0 - d) * w, -(c_c + h * k_c) * (1.0 - d) * w), d
 
 
 def compliant_damping(joint: Compliance, inertia_kg_m2: float, timestep_s: float) -> tuple[float, bool]:
@@ -90,8 +94,9 @@ class World:
         self.ground = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, GROUND)
         for g in range(m.ngeom):
             if g != self.ground:
-                m.geom_solref[g] = contact_solref(physics, float(m.body_invweight0[m.geom_bodyid[g], 0]), h)
-                m.geom_solimp[g] = [CONTACT_IMPEDANCE, CONTACT_IMPEDANCE, 0.001, 0.5, 2.0]
+                solref, imp = contact_solref(physics, float(m.body_invweight0[m.geom_bodyid[g], 0]), h)
+                m.geom_solref[g] = solref
+                m.geom_solimp[g] = [imp, imp, 0.001, 0.5, 2.0]
         m.geom_solmix[self.ground] = 0.0  # the walker geom's solref/solimp govern every contact
         self.link_index = {
             lk.name: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, lk.name) for lk in spec.links
