@@ -155,3 +155,25 @@ def test_an_easy_walker_walks_forward_in_both_engines():
     low, high = CROSS_ENGINE_RATIO
     assert low <= mj["distance_m"] / pb["distance_m"] <= high, (pb, mj)
     assert mj["mechanical_energy_j"] == pytest.approx(pb["mechanical_energy_j"], rel=0.5)
+
+
+def test_the_cached_template_compiles_the_same_model_as_the_mjcf_text():
+    """mujoco_model.build_model (a cached MjSpec per walker structure, numbers overwritten) gives a
+    model equal, array by array, to compiling mjcf.to_mjcf's text; in any order of walkers."""
+    import mujoco
+    from ppdw_sim.mjcf import to_mjcf
+    from ppdw_sim.mujoco_model import build_model
+
+    config = cfg("exp2_single_actuator")
+    rng = np.random.default_rng(4)
+    specs = [
+        decode(config.body, G.random_loci(config.body, rng).tolist(), config.total_mass_kg) for _ in range(3)
+    ]
+    specs.append(decode("ppdw_quadruped", PPDW_QUAD_WALKER, 20.0))
+    for spec in [*specs, *reversed(specs)]:
+        a = mujoco.MjModel.from_xml_string(to_mjcf(spec, config.physics))
+        b = build_model(spec, config.physics)
+        for name in dir(a):
+            x = getattr(a, name)
+            if not name.startswith("_") and isinstance(x, np.ndarray):
+                assert np.array_equal(x, getattr(b, name), equal_nan=True), name

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -170,9 +171,10 @@ class WalkerSpec:
                 return j.parent
         return None
 
-    @property
+    @cached_property
     def trunk_links(self) -> tuple[str, ...]:
         """Links that are not part of a leg: torso, hip, pelvis (what a crawler drags on the ground).
+        Computed once per spec (the spec is frozen).
 
         A leg is a foot and its ancestors up to, not including, the first one that carries more
         than one foot.

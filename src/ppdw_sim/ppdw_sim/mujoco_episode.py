@@ -70,23 +70,25 @@ class _Rules:
         self.window = max(1, int(round(term.stuck_window_s / config.physics.timestep_s)))
 
     def first(self, k1: int, k2: int) -> tuple[int, str | None]:
-        """The first step k in [k1, k2] that ends the episode and why, else (k2, None)."""
+        """The first step k in [k1, k2] that ends the episode and why, else (k2, None).
+
+        Per step in episode.py's order: unstable, fell, crawled, then stuck (at window ends)."""
         t = self.trace
         rows = slice(k1, k2 + 1)
-        finite = np.isfinite(t.q[rows]).all(axis=1) & np.isfinite(t.v[rows]).all(axis=1)
-        finite &= np.isfinite(t.sensors[rows]).all(axis=1)
+        unstable = ~(np.isfinite(t.q[rows]).all(axis=1) & np.isfinite(t.v[rows]).all(axis=1))
+        unstable |= ~np.isfinite(t.sensors[rows]).all(axis=1)
         fell = t.sensors[rows, self.com.start + 2] < self.fall_z
         crawl = (t.sensors[rows][:, self.touch] > 0).any(axis=1) if self.touch else np.zeros(len(fell), bool)
-        for i, k in enumerate(range(k1, k2 + 1)):
-            if not finite[i]:
-                return k, "unstable"
-            if fell[i]:
-                return k, "fell"
-            if crawl[i]:
-                return k, "crawled"
-            if k % self.window == 0 and self._stuck(k):
+        ends = unstable | fell | crawl
+        first_k = k1 + int(np.argmax(ends)) if ends.any() else k2 + 1
+        w = self.window
+        for k in range(-(-k1 // w) * w, min(first_k, k2 + 1), w):  # window ends before first_k
+            if self._stuck(k):
                 return k, "stuck"
-        return k2, None
+        if first_k > k2:
+            return k2, None
+        i = first_k - k1
+        return first_k, "unstable" if unstable[i] else "fell" if fell[i] else "crawled"
 
     def _stuck(self, k: int) -> bool:
         s = self.trace.sensors
@@ -152,17 +154,23 @@ def _run_stepwise(world, trace, rules, plan, steps, on_frame, frame_every, idx, 
 def _run_chunked(world, trace, rules, plan, steps):
     m, d = world.model, world.data
     step, q, v, sensors, tau = mujoco.mj_step, trace.q, trace.v, trace.sensors, trace.tau
-    servo, servo_torques = world.set_servo, world.servo_torques
+    qpos, qvel, sensordata, qfrc = d.qpos, d.qvel, d.sensordata, d.qfrc_constraint  # live views
+    qa, ra, kp_h = world.servo_qadr, world.rotor_vadr, world.servo_kp_h
+    inline = world.servo_kv == 1.0  # World.set_servo without its (1 - kv) v term, inlined
+    negative = np.negative
     checked = 0  # steps 1..checked passed every rule
     a = 0
     while a < steps:
         n = min(CHUNK_STEPS, steps - a)
         for k in range(a + 1, a + n + 1):
-            servo(plan[k - 1])
+            if inline:
+                qvel[ra] = plan[k - 1] - kp_h * qpos[qa]
+            else:
+                world.set_servo(plan[k - 1])
             step(m, d)
-            tau[k - 1] = servo_torques()
-            q[k], v[k] = d.qpos, d.qvel
-            sensors[k - 1] = d.sensordata  # mj_step's sensors are those of the step's start
+            negative(qfrc[ra], out=tau[k - 1])  # World.servo_torques
+            q[k], v[k] = qpos, qvel
+            sensors[k - 1] = sensordata  # mj_step's sensors are those of the step's start
         a += n
         if a - 1 > checked:
             k, why = rules.first(checked + 1, a - 1)

@@ -43,7 +43,8 @@ from ppdw_sim.body import WalkerSpec
 from ppdw_sim.config import PhysicsConfig
 from ppdw_sim.control import Compliance, Oscillator
 from ppdw_sim.joint_model import regime
-from ppdw_sim.mjcf import GROUND, ROTOR, to_mjcf
+from ppdw_sim.mjcf import GROUND, ROTOR
+from ppdw_sim.mujoco_model import build_model
 
 CONTACT_STIFFNESS_SHARE = 0.5  # K_c / K: the link's and the ground's springs in series (Bullet)
 CONTACT_DAMPING_SHARE = 2.0  # C_c / C: the link's and the ground's dampers in parallel (Bullet)
@@ -88,7 +89,7 @@ class World:
     def __init__(self, spec: WalkerSpec, physics: PhysicsConfig) -> None:
         self.spec = spec
         self.physics = physics
-        self.model = mujoco.MjModel.from_xml_string(to_mjcf(spec, physics))
+        self.model = build_model(spec, physics)  # = MjModel.from_xml_string(to_mjcf(spec, physics))
         self.data = mujoco.MjData(self.model)
         m, d, h = self.model, self.data, physics.timestep_s
         self.ground = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, GROUND)

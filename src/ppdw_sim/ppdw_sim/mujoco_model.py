@@ -1,0 +1,97 @@
+"""The compiled MuJoCo model of a walker, from a cached MjSpec template per walker structure.
+
+Writing and parsing the MJCF text (mjcf.py) costs more than compiling it (about 2 + 2 ms of a
+~12 ms short episode on this machine). Walkers of one family mostly share their structure (links,
+shapes, joints and which controller each joint has) and differ only in numbers, so the MjSpec
+parsed from the first walker's MJCF is kept per structure and later walkers only overwrite every
+number the MJCF would hold (body and inertial frames, masses, inertias, geom sizes and frames,
+joint axes and stiffnesses, friction, slope, time step, gravity, servo tendons) before compiling.
+Every number is set on every build, so a model depends only on its walker and physics: the same
+model as from the MJCF text, in any process and order.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from ppdw_sim.body import LinkSpec, WalkerSpec
+from ppdw_sim.config import PhysicsConfig
+from ppdw_sim.control import Compliance, Oscillator
+from ppdw_sim.mjcf import GROUND, quaternion_wxyz, to_mjcf
+
+_TEMPLATES: dict[tuple, mujoco.MjSpec] = {}
+_MAX_TEMPLATES = 64  # structures kept per process (a family has a few)
+
+
+def _structure(spec: WalkerSpec) -> tuple:
+    """Everything of a walker the MJCF text holds that is not a number."""
+    return (
+        spec.family,
+        tuple((lk.name, lk.shape) for lk in spec.links),
+        tuple((j.name, j.parent, j.child, type(j.controller).__name__) for j in spec.joints),
+        tuple(spec.feet),
+        tuple(spec.trunk_links),
+    )
+
+
+def _set_link(mj: mujoco.MjSpec, spec: WalkerSpec, link: LinkSpec, parent_frame: np.ndarray | None) -> None:
+    """The numbers mjcf._body_xml writes for one link, set on the template (then its children)."""
+    frame = spec.frame_origin(link.name)
+    body = mj.body(link.name)
+    body.pos = frame if parent_frame is None else frame - parent_frame
+    center = np.array(link.center_m) - frame
+    quat = quaternion_wxyz(link.rotation())
+    body.ipos, body.iquat = center, quat
+    body.mass = float(link.mass_kg)
+    body.inertia = np.diag(link.local_inertia())
+    geom = mj.geom(link.name)
+    geom.pos, geom.quat = center, quat
+    if link.shape == "box":
+        geom.size = np.array(link.size_m) / 2.0
+    else:
+        geom.size = [float(link.size_m[0]), float(link.size_m[1] / 2.0), 0.0]
+    if parent_frame is not None:
+        joint = next(j for j in spec.joints if j.child == link.name)
+        if joint.controller is not None:
+            hinge = mj.joint(joint.name)
+            hinge.axis = joint.axis
+            k = joint.controller.elasticity if isinstance(joint.controller, Compliance) else 0.0
+            hinge.stiffness = [k, 0.0, 0.0]  # MuJoCo 4: (linear, higher-order terms) as the MJCF's one value
+    for j in spec.joints:
+        if j.parent == link.name:
+            _set_link(mj, spec, spec.link(j.child), frame)
+
+
+def _set_numbers(mj: mujoco.MjSpec, spec: WalkerSpec, physics: PhysicsConfig) -> None:
+    """Overwrite every number of the template that to_mjcf derives from the walker and physics."""
+    mj.option.timestep = physics.timestep_s
+    mj.option.gravity = [0.0, 0.0, -physics.gravity_m_s2]
+    s = -physics.slope_rad
+    mj.geom(GROUND).quat = quaternion_wxyz(
+        np.array([[math.cos(s), 0, math.sin(s)], [0, 1, 0], [-math.sin(s), 0, math.cos(s)]])
+    )
+    friction = [physics.friction, 0.0, 0.0]
+    for geom in mj.geoms:
+        geom.friction = friction
+    _set_link(mj, spec, spec.root, None)
+    for j in spec.movable_joints:
+        if isinstance(j.controller, Oscillator):
+            tendon = mj.tendon("servo_" + j.name)
+            tendon.frictionloss = physics.oscillator_torque_limit_nm
+            tendon.solref_friction = [-1e-12, -1.0 / physics.timestep_s]
+
+
+def build_model(spec: WalkerSpec, physics: PhysicsConfig) -> mujoco.MjModel:
+    """The compiled MuJoCo model of the walker on the configured ground (see module doc)."""
+    key = _structure(spec)
+    template = _TEMPLATES.get(key)
+    if template is None:
+        template = mujoco.MjSpec.from_string(to_mjcf(spec, physics))
+        if len(_TEMPLATES) >= _MAX_TEMPLATES:
+            _TEMPLATES.pop(next(iter(_TEMPLATES)))
+        _TEMPLATES[key] = template
+    _set_numbers(template, spec, physics)
+    return template.compile()
