@@ -49,7 +49,16 @@ def main() -> None:
         d = base.to_dict()
         d["physics"]["engine"] = engine
         configs[engine] = config_from_dict(d).to_dict()
-    ends = {e: _batch((configs[e], genomes)) for e in configs}
+    ends, cpu = {}, {}
+    for e in configs:
+        start = time.process_time()
+        ends[e] = _batch((configs[e], genomes))
+        cpu[e] = (time.process_time() - start) / len(genomes) * 1e3
+    # CPU time per episode in this process: the ratio a loaded machine does not distort
+    print(
+        f"CPU per episode (1 process): pybullet {cpu['pybullet']:.1f} ms, mujoco {cpu['mujoco']:.1f} ms, "
+        f"ratio {cpu['pybullet'] / cpu['mujoco']:.2f}x (goal >= 4x; includes first-use imports/templates)"
+    )
     for e, t in ends.items():
         completed = sum(x is None for x in t)
         print(f"{e}: {completed}/{len(t)} random genomes complete the {base.duration_s:g} s episode")

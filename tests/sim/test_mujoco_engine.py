@@ -172,7 +172,7 @@ def test_the_cached_template_compiles_the_same_model_as_the_mjcf_text():
     specs.append(decode("ppdw_quadruped", PPDW_QUAD_WALKER, 20.0))
     for spec in [*specs, *reversed(specs)]:
         a = mujoco.MjModel.from_xml_string(to_mjcf(spec, config.physics))
-        b = build_model(spec, config.physics)
+        b, _key = build_model(spec, config.physics)
         for name in dir(a):
             x = getattr(a, name)
             if not name.startswith("_") and isinstance(x, np.ndarray):

@@ -7,7 +7,9 @@ parsed from the first walker's MJCF is kept per structure and later walkers only
 number the MJCF would hold (body and inertial frames, masses, inertias, geom sizes and frames,
 joint axes and stiffnesses, friction, slope, time step, gravity, servo tendons) before compiling.
 Every number is set on every build, so a model depends only on its walker and physics: the same
-model as from the MJCF text, in any process and order.
+model as from the MJCF text, in any process and order. MjData of a closed world is kept per
+structure too (allocating one costs ~1.5 ms) and handed out again after mj_resetData, which
+leaves it as a fresh MjData is.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from ppdw_sim.mjcf import GROUND, quaternion_wxyz, to_mjcf
 
 _TEMPLATES: dict[tuple, mujoco.MjSpec] = {}
 _MAX_TEMPLATES = 64  # structures kept per process (a family has a few)
+_IDLE_DATA: dict[tuple, mujoco.MjData] = {}  # one idle MjData per structure (released by a closed world)
 
 
 def _structure(spec: WalkerSpec) -> tuple:
@@ -84,8 +87,25 @@ def _set_numbers(mj: mujoco.MjSpec, spec: WalkerSpec, physics: PhysicsConfig) ->
             tendon.solref_friction = [-1e-12, -1.0 / physics.timestep_s]
 
 
-def build_model(spec: WalkerSpec, physics: PhysicsConfig) -> mujoco.MjModel:
-    """The compiled MuJoCo model of the walker on the configured ground (see module doc)."""
+def acquire_data(key: tuple, model: mujoco.MjModel) -> mujoco.MjData:
+    """A reset MjData for a model of that structure: the idle one if any, else a new one."""
+    data = _IDLE_DATA.pop(key, None)
+    if data is None:
+        return mujoco.MjData(model)
+    mujoco.mj_resetData(model, data)
+    return data
+
+
+def release_data(key: tuple, data: mujoco.MjData) -> None:
+    """Keep a no longer used MjData for the next model of that structure."""
+    if len(_IDLE_DATA) >= _MAX_TEMPLATES:
+        _IDLE_DATA.pop(next(iter(_IDLE_DATA)))
+    _IDLE_DATA[key] = data
+
+
+def build_model(spec: WalkerSpec, physics: PhysicsConfig) -> tuple[mujoco.MjModel, tuple]:
+    """The compiled MuJoCo model of the walker on the configured ground, and its structure key
+    (for acquire_data / release_data; see module doc)."""
     key = _structure(spec)
     template = _TEMPLATES.get(key)
     if template is None:
@@ -94,4 +114,4 @@ def build_model(spec: WalkerSpec, physics: PhysicsConfig) -> mujoco.MjModel:
             _TEMPLATES.pop(next(iter(_TEMPLATES)))
         _TEMPLATES[key] = template
     _set_numbers(template, spec, physics)
-    return template.compile()
+    return template.compile(), key

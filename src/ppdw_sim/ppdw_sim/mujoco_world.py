@@ -44,7 +44,7 @@ from ppdw_sim.config import PhysicsConfig
 from ppdw_sim.control import Compliance, Oscillator
 from ppdw_sim.joint_model import regime
 from ppdw_sim.mjcf import GROUND, ROTOR
-from ppdw_sim.mujoco_model import build_model
+from ppdw_sim.mujoco_model import acquire_data, build_model, release_data
 
 CONTACT_STIFFNESS_SHARE = 0.5  # K_c / K: the link's and the ground's springs in series (Bullet)
 CONTACT_DAMPING_SHARE = 2.0  # C_c / C: the link's and the ground's dampers in parallel (Bullet)
@@ -89,8 +89,8 @@ class World:
     def __init__(self, spec: WalkerSpec, physics: PhysicsConfig) -> None:
         self.spec = spec
         self.physics = physics
-        self.model = build_model(spec, physics)  # = MjModel.from_xml_string(to_mjcf(spec, physics))
-        self.data = mujoco.MjData(self.model)
+        self.model, self._structure = build_model(spec, physics)  # = MjModel.from_xml_string(to_mjcf(...))
+        self.data = acquire_data(self._structure, self.model)
         m, d, h = self.model, self.data, physics.timestep_s
         self.ground = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, GROUND)
         for g in range(m.ngeom):
@@ -198,4 +198,8 @@ class World:
         mujoco.mj_step(self.model, self.data)
 
     def close(self) -> None:
-        """Nothing to release (model and data are garbage collected); kept for the shared interface."""
+        """Hand the MjData back for the next world of this structure (idempotent); the world is
+        unusable afterwards."""
+        if self.data is not None:
+            release_data(self._structure, self.data)
+            self.data = None
