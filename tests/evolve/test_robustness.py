@@ -37,11 +37,12 @@ def test_variant_configs_change_one_thing():
         "dt/2": ("timestep_s", 0.005), "friction 0.8": ("friction", 0.8), "friction 1.2": ("friction", 1.2),
         "stiffness x0.5": ("contact_stiffness_n_m", 2500.0), "stiffness x2": ("contact_stiffness_n_m", 10000.0),
         "uphill 2deg": ("slope_rad", math.radians(2)), "downhill 2deg": ("slope_rad", -math.radians(2)),
+        "other engine": ("engine", "mujoco"),
     }  # fmt: skip
     assert set(expected) == set(VARIANT_NAMES)
     for name, (key, value) in expected.items():
         d = variant_config(cfg, name)
-        assert d["physics"][key] == pytest.approx(value)
+        assert d["physics"][key] == (value if isinstance(value, str) else pytest.approx(value))
         changed = {k for k in d["physics"] if d["physics"][k] != base["physics"][k]}
         assert changed == {key}
         assert {k: v for k, v in d.items() if k != "physics"} == {
@@ -89,6 +90,15 @@ def test_robustness_cli_on_tiny_run(tiny_db, tmp_path, capsys):
     assert "(differs)" not in printed
     for name in VARIANT_NAMES:
         assert name in printed
+    # The cross-engine column: the same genome in MuJoCo, counted in the summary, not in "robust".
+    for r in doc["seeds"]:
+        other = r["variants"]["other engine"]
+        assert other["terminated"] in (None, "fell", "crawled", "stuck", "unstable")
+        kept = r["kept"]["other engine"]
+        expected = None if kept is None else (other["terminated"] is None and kept >= 0.5)
+        assert r["kept_across_engines"] == expected
+    if any(r["kept"]["other engine"] is not None for r in doc["seeds"]):
+        assert "Across engines (other engine):" in printed
     # Markdown output and a seed filter.
     md = tmp_path / "rob.md"
     assert robustness_cli.main(["--db", str(tiny_db), "--out", str(md), "--seeds", str(completed[0])]) == 0

@@ -5,7 +5,11 @@ Perturbations (each alone, everything else as in the run's config):
 * ``dt/2``: ``physics.timestep_s`` halved (same episode length, twice the steps);
 * ``friction 0.8`` / ``friction 1.2``: ``physics.friction`` set to 0.8 / 1.2 (the paper's runs use 1.0);
 * ``stiffness x0.5`` / ``stiffness x2``: ``physics.contact_stiffness_n_m`` scaled;
-* ``uphill 2deg`` / ``downhill 2deg``: ``physics.slope_rad`` = +-2 degrees (ground rising/falling along +x).
+* ``uphill 2deg`` / ``downhill 2deg``: ``physics.slope_rad`` = +-2 degrees (ground rising/falling along +x);
+* ``other engine``: ``physics.engine`` switched (pybullet <-> mujoco), the cross-engine check of
+  issue 10: a walker that walks in only one simulator exploits it. It is a column like the others
+  but not part of "robust" (physics perturbations only); the report counts the walkers that keep
+  at least ROBUST_MIN_KEPT of their distance across engines.
 
 "Distance kept" is the perturbed run's forward COG displacement (m, up to the end of the episode or
 the termination) divided by the nominal re-evaluation's; the variant's termination, if any, is
@@ -41,8 +45,11 @@ VARIANTS: tuple[tuple[str, str, Any], ...] = (
     ("stiffness x2", "contact_stiffness_n_m", ("scale", 2.0)),
     ("uphill 2deg", "slope_rad", ("set", SLOPE_RAD)),
     ("downhill 2deg", "slope_rad", ("set", -SLOPE_RAD)),
+    ("other engine", "engine", ("other", None)),
 )
-"""(name, physics key, ("set", value) | ("scale", factor)) of every perturbation."""
+"""(name, physics key, ("set", value) | ("scale", factor) | ("other", None)) of every perturbation."""
+OTHER_ENGINE = "other engine"
+OTHER = {"pybullet": "mujoco", "mujoco": "pybullet"}
 VARIANT_NAMES = tuple(v[0] for v in VARIANTS)
 ROBUST_MIN_KEPT = 0.5
 """A walker is called robust when no perturbation makes it fall or keeps less than this fraction."""
@@ -54,7 +61,10 @@ def variant_config(config: ExperimentConfig, name: str) -> dict:
     d.pop("source_path", None)
     for vname, key, (how, value) in VARIANTS:
         if vname == name:
-            d["physics"][key] = value if how == "set" else d["physics"][key] * value
+            if how == "other":
+                d["physics"][key] = OTHER[d["physics"][key]]
+            else:
+                d["physics"][key] = value if how == "set" else d["physics"][key] * value
             break
     else:
         if name != "nominal":
@@ -122,17 +132,26 @@ class SeedRobustness:
         return float(d) / float(d0)
 
     @property
+    def kept_across_engines(self) -> bool | None:
+        """Completes its episode in the other engine keeping >= ROBUST_MIN_KEPT of its distance."""
+        if OTHER_ENGINE not in self.variants or (k := self.kept(OTHER_ENGINE)) is None:
+            return None
+        return self.variants[OTHER_ENGINE].get("terminated") is None and k >= ROBUST_MIN_KEPT
+
+    @property
     def reproduced(self) -> bool:
         """True if the nominal re-evaluation gives the stored fitness (the simulator is unchanged)."""
         return self.nominal.get("fitness") == self.stored.get("fitness")
 
     @property
     def robust(self) -> bool | None:
-        """No fall and >= ROBUST_MIN_KEPT under every perturbation (None: nominal did not walk)."""
-        ks = [self.kept(n) for n in self.variants]
+        """No fall and >= ROBUST_MIN_KEPT under every physics perturbation (not the other engine;
+        None: nominal did not walk)."""
+        names = [n for n in self.variants if n != OTHER_ENGINE]
+        ks = [self.kept(n) for n in names]
         if any(k is None for k in ks):
             return None
-        falls = any(v.get("terminated") for v in self.variants.values())
+        falls = any(self.variants[n].get("terminated") for n in names)
         return not falls and min(ks) >= ROBUST_MIN_KEPT  # type: ignore[type-var]
 
 
@@ -159,7 +178,8 @@ class RobustnessReport:
         return {"run": self.run_name, "skipped_seeds": self.skipped, "perturbations": list(VARIANT_NAMES),
                 "seeds": [{"seed": r.seed, "stored": r.stored, "nominal": r.nominal, "reproduced": r.reproduced,
                            "variants": r.variants,
-                           "kept": {n: r.kept(n) for n in VARIANT_NAMES}, "robust": r.robust}
+                           "kept": {n: r.kept(n) for n in VARIANT_NAMES}, "robust": r.robust,
+                           "kept_across_engines": r.kept_across_engines}
                           for r in self.rows]}  # fmt: skip
 
 
@@ -217,6 +237,11 @@ def markdown_table(rep: RobustnessReport) -> str:
     if not all(r.reproduced for r in rep.rows):
         text += ("\n\n(differs): the nominal re-run does not reproduce the stored result, so the simulator changed "
                  "since the run (see its code version); ratios are to the re-run.")  # fmt: skip
+    across = [r for r in rep.rows if r.kept_across_engines is not None]
+    if across:
+        n = sum(bool(r.kept_across_engines) for r in across)
+        text += (f"\n\nAcross engines ({OTHER_ENGINE}): {n} of {len(across)} best walkers complete the episode "
+                 f"in the other engine keeping at least {ROBUST_MIN_KEPT:.0%} of their distance.")  # fmt: skip
     if rep.skipped:
         text += f"\n\nSkipped (best walker fell or got stuck at nominal physics): seeds {rep.skipped}."
     return text
