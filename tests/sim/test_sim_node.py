@@ -330,3 +330,29 @@ def test_node_started_with_a_bad_config_refuses_genomes_until_a_config_is_set(gr
     finally:
         sim.stop()
     assert sim.proc.returncode is not None
+
+
+def test_a_mujoco_config_gives_the_result_evaluate_gives(graph):
+    """physics.engine: mujoco through the node (joint states from the MuJoCo world) = evaluate's JSON."""
+    ns = ns_of(graph, 1)
+    mj = graph.tmp / "quad_3s_mujoco.yaml"
+    mj.write_text(
+        Path(graph.sims[ns_of(graph, 0)].config)
+        .read_text()
+        .replace("physics:\n", "physics:\n  engine: mujoco\n")
+    )
+    before = graph.sims[ns].config
+    assert graph.set(ns, "config", str(mj), Parameter.Type.STRING).successful
+    try:
+        graph.joint_states[ns].clear()
+        rec = graph.run_episode(ns, PPDW_QUAD_WALKER)
+    finally:
+        assert graph.set(ns, "config", before, Parameter.Type.STRING).successful
+    assert "error" not in rec, rec
+    expected = evaluate_json(graph.tmp, str(mj), PPDW_QUAD_WALKER)
+    assert {k: v for k, v in without_episode(rec).items() if k != "config"} == {
+        k: v for k, v in expected.items() if k != "config"
+    }
+    pybullet = evaluate_json(graph.tmp, graph.sims[ns_of(graph, 0)].config, PPDW_QUAD_WALKER)
+    assert rec["distance_m"] != pybullet["distance_m"]  # the other engine really ran
+    assert graph.spin_until(lambda: len(graph.joint_states[ns]) > 0), "no joint_states received"
