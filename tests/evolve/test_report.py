@@ -131,6 +131,14 @@ def test_report_from_tiny_real_run(runs, tmp_path, capsys):
     t67 = t["Figs. 6 and 7: hip and knee angles and their spectra"]
     assert [(r[0], r[1]) for r in t67] == [("compliant walker", "lower_hip_l"), ("compliant walker", "knee_l"),
                                            ("active-only walker", "lower_hip_l"), ("active-only walker", "knee_l")]  # fmt: skip
+    # Compliant knees: one row per completed walker whose knee set is compliant, with its own Ce and Cv.
+    knees = sorted((b["seed"], compliant_sets(s)["knee"]) for b, s in zip(completed, specs, strict=True)
+                   if "knee" in compliant_sets(s))  # fmt: skip
+    rows = t.get("Compliant knees: passive swing (section 3.3)", [])
+    assert [int(r[0]) for r in rows] == [seed for seed, _ in knees]
+    for r, (_, knee) in zip(rows, knees, strict=True):
+        assert float(r[2]) == pytest.approx(knee.elasticity, rel=0.06)
+        assert float(r[3]) == pytest.approx(knee.viscosity, rel=0.06)
     # Table 10: four types, seeds add up to the run's seeds; the paper's numbers beside.
     t10 = t["Table 10 and Fig. 12: single-actuator walkers by actuated joint"]
     assert [r[0] for r in t10] == ["hip", "knee", "ankle", "torso"]
