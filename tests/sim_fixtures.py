@@ -51,3 +51,14 @@ def named_loci(body, exact=None, suffix=None, default=0.0):
                 value = v
         out.append(exact.get(name, value))
     return out
+
+
+# The config (configs/<name>.yaml) that evolves each body family.
+BODY_CONFIGS = {
+    "biped": "exp1_biped",
+    "biped_single_actuator": "exp2_single_actuator",
+    "biped_active": "exp1b_active_only",
+    "quadruped": "quadruped",
+    "ppdw_biped": "ppdw_biped",
+    "ppdw_quadruped": "ppdw_quadruped",
+}

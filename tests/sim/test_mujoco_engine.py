@@ -17,6 +17,7 @@ from ppdw_sim.control import Compliance
 from ppdw_sim.episode import Episode
 from ppdw_sim.evaluate import evaluate_loci
 from ppdw_sim.families import decode
+from sim_fixtures import BODY_CONFIGS as CONFIGS
 from sim_fixtures import PPDW_QUAD_WALKER, RESULT_KEYS
 
 from ppdw_sim import genome as G
@@ -24,14 +25,6 @@ from ppdw_sim import genome as G
 pytestmark = pytest.mark.timeout(120)
 
 REPO = Path(__file__).resolve().parents[2]
-CONFIGS = {
-    "biped": "exp1_biped",
-    "biped_single_actuator": "exp2_single_actuator",
-    "biped_active": "exp1b_active_only",
-    "quadruped": "quadruped",
-    "ppdw_biped": "ppdw_biped",
-    "ppdw_quadruped": "ppdw_quadruped",
-}
 
 
 def cfg(name: str, engine: str = "mujoco", **physics):

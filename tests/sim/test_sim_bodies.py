@@ -20,6 +20,7 @@ from ppdw_sim.episode import Episode
 from ppdw_sim.families import decode
 from ppdw_sim.physics import World
 from ppdw_sim.urdf import to_urdf
+from sim_fixtures import BODY_CONFIGS as CONFIGS
 from sim_fixtures import named_loci
 
 from ppdw_sim import genome as G
@@ -27,14 +28,6 @@ from ppdw_sim import genome as G
 pytestmark = pytest.mark.timeout(120)
 
 REPO = Path(__file__).resolve().parents[2]
-CONFIGS = {
-    "biped": "exp1_biped",
-    "biped_single_actuator": "exp2_single_actuator",
-    "biped_active": "exp1b_active_only",
-    "quadruped": "quadruped",
-    "ppdw_biped": "ppdw_biped",
-    "ppdw_quadruped": "ppdw_quadruped",
-}
 # (links, revolute joints): Tables 4-5 for the bipeds (9 links, 8 DOF); section 5 for the others.
 COUNTS = {
     "biped": (9, 8),

@@ -25,10 +25,12 @@ from ppdw_evolve.report.robustness import (
     run_robustness,
 )
 from ppdw_evolve.report.sim import (
+    amplitude_at,
     dominant_frequency_hz,
     plotted_joints,
     record_trajectory,
     render_best,
+    settled_swing,
     spectrum,
     write_urdf,
 )
@@ -153,10 +155,9 @@ def _figs67(run: data.RunData, active_run: data.RunData | None, out: Path) -> li
         controllers = w.spec.controllers
         for joint, x in t.angles_rad.items():
             f, a = spectrum(t.t_s, np.degrees(x))
-            at2 = md.fmt(float(a[abs(f - paper.FIG7_KNEE_PEAK_HZ).argmin()])) if len(f) else "-"
+            at2 = md.fmt(amplitude_at(f, a, paper.FIG7_KNEE_PEAK_HZ))
             osc = None if not t.cycle_s else 1.0 / t.cycle_s
-            settled = np.degrees(x[t.t_s >= 1.0]) if len(x) else np.zeros(0)
-            swing = md.fmt(float(settled.max() - settled.min()) / 2.0) if len(settled) else "-"
+            swing = md.fmt(settled_swing(t.t_s, np.degrees(x)))
             kind = "oscillator" if isinstance(controllers.get(joint), Oscillator) else "compliant"
             rows.append([t.label.split(" (")[0], joint, kind, swing, md.fmt(dominant_frequency_hz(t.t_s, x)),
                          md.fmt(osc), at2])  # fmt: skip

@@ -14,19 +14,20 @@ import numpy as np
 
 from ppdw_evolve.report import data, paper
 from ppdw_evolve.report import markdown as md
-from ppdw_evolve.report.sim import dominant_frequency_hz, record_trajectory, spectrum
+from ppdw_evolve.report.sim import (
+    amplitude_at,
+    dominant_frequency_hz,
+    record_trajectory,
+    settled_swing,
+    spectrum,
+)
 
 KNEE_SET = "knee"
-SETTLE_S = 1.0  # the swing is measured after the start transient (as Figs. 6-7's table)
 HEAD = [
     "seed", "fitness (m)", "knee Ce (N m/rad)", "knee Cv (N m s/rad)", "class",
     "swing after 1 s (deg, half peak-to-peak)", "dominant frequency (Hz)", "1/T (Hz)",
     "dominant x T", "DFT at 1/T (deg)", "DFT at 2/T (deg)", "DFT at 2 Hz (deg)",
 ]  # fmt: skip
-
-
-def _amplitude_at(f: np.ndarray, a: np.ndarray, hz: float | None) -> float | None:
-    return None if hz is None or not len(f) else float(a[int(abs(f - hz).argmin())])
 
 
 def knee_rows(run: data.RunData) -> list[list[str]]:
@@ -42,17 +43,16 @@ def knee_rows(run: data.RunData) -> list[list[str]]:
             continue
         x = t.angles_rad[name]
         deg = np.degrees(x)
-        settled = deg[t.t_s >= SETTLE_S]
         f, a = spectrum(t.t_s, deg)
         walk_hz = 1.0 / t.cycle_s if t.cycle_s else None
         dom = dominant_frequency_hz(t.t_s, x)
         rows.append([
             str(w.seed), md.fmt(w.fitness), md.sci(knee.elasticity), md.sci(knee.viscosity),
             data.classify_compliance(knee.elasticity, knee.viscosity),
-            md.fmt(float(settled.max() - settled.min()) / 2.0 if len(settled) else None), md.fmt(dom),
+            md.fmt(settled_swing(t.t_s, deg)), md.fmt(dom),
             md.fmt(walk_hz), md.fmt(None if dom is None or walk_hz is None else dom / walk_hz),
-            md.fmt(_amplitude_at(f, a, walk_hz)), md.fmt(_amplitude_at(f, a, None if walk_hz is None else 2 * walk_hz)),
-            md.fmt(_amplitude_at(f, a, paper.FIG7_KNEE_PEAK_HZ)),
+            md.fmt(amplitude_at(f, a, walk_hz)), md.fmt(amplitude_at(f, a, None if walk_hz is None else 2 * walk_hz)),
+            md.fmt(amplitude_at(f, a, paper.FIG7_KNEE_PEAK_HZ)),
         ])  # fmt: skip
     return rows
 

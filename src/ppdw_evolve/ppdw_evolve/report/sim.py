@@ -89,6 +89,20 @@ def dominant_frequency_hz(t_s: np.ndarray, x: np.ndarray) -> float | None:
     return float(f[1 + int(np.argmax(a[1:]))])
 
 
+SETTLE_S = 1.0  # swings are measured after the start transient (Figs. 6-7's table, passive swing)
+
+
+def amplitude_at(f: np.ndarray, a: np.ndarray, hz: float | None) -> float | None:
+    """The spectrum's amplitude at the bin nearest hz (None without a spectrum or a frequency)."""
+    return None if hz is None or not len(f) else float(a[int(abs(f - hz).argmin())])
+
+
+def settled_swing(t_s: np.ndarray, x: np.ndarray, settle_s: float = SETTLE_S) -> float | None:
+    """Half peak-to-peak of x (its unit) after settle_s, None if nothing is left."""
+    settled = x[t_s >= settle_s]
+    return float(settled.max() - settled.min()) / 2.0 if len(settled) else None
+
+
 def render_best(spec: WalkerSpec, config: ExperimentConfig, out: Path, stem: str) -> tuple[Path, Path]:
     """Filmstrip PNG and animated GIF of the walker (offscreen TinyRenderer)."""
     gif, png = out / f"{stem}.gif", out / f"{stem}_filmstrip.png"
