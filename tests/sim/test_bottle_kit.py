@@ -66,7 +66,6 @@ def test_a_derated_servo_is_accepted_and_a_stronger_one_refused():
         ("kit.bottle_length_m", 0.15, "kit.bottle_length_m"),
         ("kit.battery_length_m", 0.09, "kit.battery_length_m"),
         ("kit.bottle_mass_kg", 0.0, "kit.bottle_mass_kg"),
-        ("physics.engine", "mujoco", "servo model runs in pybullet only, not in MuJoCo"),
     ],
 )
 def test_bad_kit_numbers_are_refused_naming_the_key(path, value, match):

@@ -16,15 +16,16 @@ from ppdw_sim.config import ConfigError, config_from_dict, load_config
 from ppdw_sim.control import Compliance
 from ppdw_sim.episode import Episode
 from ppdw_sim.evaluate import evaluate_loci
-from ppdw_sim.families import decode
-from sim_fixtures import BODY_CONFIGS as CONFIGS
-from sim_fixtures import PPDW_QUAD_WALKER, RESULT_KEYS
+from ppdw_sim.families import decode, decode_for
+from sim_fixtures import BODY_CONFIGS, PPDW_QUAD_WALKER, RESULT_KEYS
 
 from ppdw_sim import genome as G
 
 pytestmark = pytest.mark.timeout(120)
 
 REPO = Path(__file__).resolve().parents[2]
+CONFIGS = {**BODY_CONFIGS, "bottle_ppdw": "bottle_ppdw", "bottle_ppdw_quadruped": "bottle_ppdw_quadruped"}
+"""Every family: the paper's and the bottle kit's (the RC servo model, servo_model.py)."""
 
 
 def cfg(name: str, engine: str = "mujoco", **physics):
@@ -115,6 +116,22 @@ def test_chunked_and_stepwise_runs_and_any_order_give_identical_results():
     assert frames[0] == 0.0 and frames[1] == pytest.approx(0.07)
 
 
+def test_the_servo_model_and_a_push_give_identical_chunked_and_stepwise_results():
+    """The RC servo model's per-step commands and a push's step run the same in both loops."""
+    from ppdw_sim.perturbation import Condition
+
+    config = cfg("bottle_ppdw")
+    loci = G.random_loci(config.body, np.random.default_rng(5)).tolist()
+    for condition in (None, Condition(push_impulse_n_s=0.3, push_time_s=0.3, latency_s=0.02)):
+        chunked = evaluate_loci(config, loci, condition)
+        perturbed = condition.apply(config) if condition else config
+        dt = perturbed.physics.timestep_s
+        extra = (condition.latency_steps(dt), condition.push(dt)) if condition else ()
+        stepwise = Episode(decode_for(perturbed, loci), perturbed, *extra).run(on_frame=lambda *_: None)
+        assert stepwise.to_dict() == chunked, condition
+    assert evaluate_loci(config, loci, condition) != evaluate_loci(config, loci)
+
+
 def test_bit_identical_in_two_fresh_processes():
     code = (
         "import json, sys; sys.path.insert(0, sys.argv[1]); sys.path.insert(0, sys.argv[2]);"
@@ -181,7 +198,7 @@ def test_mujoco_poses_replayed_in_pybullet_put_every_link_where_mujoco_had_it(bo
     d = cfg(CONFIGS[body]).with_overrides(duration_s=0.6).to_dict()
     d["termination"].update(fall_height_ratio=1e-6, crawl_contact=False, stuck_distance_m=0.0)
     config = config_from_dict(d)  # falling and sprawling too: every pose must replay
-    spec = decode(config.body, G.random_loci(config.body, np.random.default_rng(11)), config.total_mass_kg)
+    spec = decode_for(config, G.random_loci(config.body, np.random.default_rng(11)).tolist())
     names = [j.name for j in spec.movable_joints]
     frames = []
 

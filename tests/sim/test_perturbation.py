@@ -96,14 +96,10 @@ def test_fitness_mode_is_checked():
         config_from_dict(dict(d, perturbations={"conditions": 1, "mass_scale": 1.1}))
 
 
-def test_mujoco_refuses_pushes_but_takes_the_rest():
-    block = {"conditions": 1, "push_impulse_n_s": 1.0, "push_time_s": 1.0}
-    with pytest.raises(
-        ConfigError, match="perturbations.push_impulse_n_s: pushes are applied in pybullet only"
-    ):
-        config_from_dict(with_physics(base(perturbations=block), engine="mujoco"))
-    rest = {"conditions": 1, "friction_scale": 0.8, "latency_s": 0.03, "torque_scale": 0.8, "slope_deg": 1.0}
-    assert config_from_dict(with_physics(base(perturbations=rest), engine="mujoco")).perturbations
+def test_mujoco_takes_every_perturbation():
+    block = {"conditions": 1, "push_impulse_n_s": 1.0, "push_time_s": 1.0, "friction_scale": 0.8,
+             "latency_s": 0.03, "torque_scale": 0.8, "slope_deg": 1.0}  # fmt: skip
+    assert config_from_dict(with_physics(base(perturbations=block), engine="mujoco")).perturbations
 
 
 # ------------------------------------------------------------------------------------ draws
@@ -238,12 +234,16 @@ def cog_velocities(config, push) -> dict[int, np.ndarray]:
     return {k: (com[k] - com[k - 5]) / 0.05 for k in range(5, max(com) + 1, 5)}
 
 
-def test_push_gives_the_walker_exactly_its_impulse():
+@pytest.mark.parametrize("engine", ["pybullet", "mujoco"])
+def test_push_gives_the_walker_exactly_its_impulse(engine):
     # no gravity and a frictionless ground: nothing horizontal acts on the walker but the push, so
     # the push changes its COG velocity by J / m in the push direction (and the run before it not
     # at all). The change shows fully two steps after the push step (the velocity update reaches the
-    # position one step late); Featherstone's integration then keeps it to 1 %.
-    cfg = config_from_dict(with_physics(base(duration_s=0.5), gravity_m_s2=0.0, friction=0.0))
+    # position one step late). It stays within 1.5 %: the unpushed walker's COG still drifts by
+    # 0.002-0.008 m/s sideways (its feet leave the ground, frictionless but not force-free), and the
+    # pushed one touches differently (measured: 1.003-1.011 x J / m in both engines).
+    d = with_physics(base(duration_s=0.5), gravity_m_s2=0.0, friction=0.0, engine=engine)
+    cfg = config_from_dict(d)
     c = Condition(push_impulse_n_s=2.0, push_time_s=0.2, push_yaw_deg=30.0)
     k, impulse = c.push(cfg.physics.timestep_s)
     assert k == 20 and impulse == pytest.approx([2.0 * math.cos(math.pi / 6), 1.0, 0.0])
@@ -252,7 +252,7 @@ def test_push_gives_the_walker_exactly_its_impulse():
     m = cfg.total_mass_kg
     for j in (30, 40, 50):
         dv = pushed[j] - still[j]
-        assert dv[:2] == pytest.approx(impulse[:2] / m, rel=0.01), j
+        assert dv[:2] == pytest.approx(impulse[:2] / m, rel=0.015), j
         assert abs(dv[2]) < 0.01 * np.linalg.norm(impulse) / m
 
 
@@ -276,7 +276,7 @@ def test_robust_result_is_the_nominal_result_plus_the_conditions():
     assert len(set(fits + [nominal["fitness"]])) == 3, "each condition must change the walk"
 
 
-def test_mujoco_applies_latency_slope_mass_and_torque():
+def test_mujoco_applies_latency_slope_mass_torque_and_push():
     d = with_physics(base(duration_s=1.0), engine="mujoco")
     cfg = config_from_dict(d)
     nominal = evaluate_loci(cfg, PPDW_BIPED_WALKER)
@@ -285,11 +285,10 @@ def test_mujoco_applies_latency_slope_mass_and_torque():
         Condition(slope_deg=2.0),
         Condition(mass_scale=1.1),
         Condition(torque_scale=0.05),
+        Condition(push_impulse_n_s=3.0, push_time_s=0.5),
     ):
         r = evaluate_loci(cfg, PPDW_BIPED_WALKER, c)
         assert r == evaluate_loci(cfg, PPDW_BIPED_WALKER, c) and r != nominal, c
-    with pytest.raises(ValueError, match="MuJoCo episode applies no pushes"):
-        evaluate_loci(cfg, PPDW_BIPED_WALKER, Condition(push_impulse_n_s=1.0, push_time_s=0.5))
 
 
 def test_mujoco_latency_shifts_the_servo_plan_by_the_configured_steps(monkeypatch):
@@ -298,9 +297,9 @@ def test_mujoco_latency_shifts_the_servo_plan_by_the_configured_steps(monkeypatc
     plans = []
     real = mujoco_episode._run_chunked
 
-    def spy(world, trace, rules, plan, steps):
+    def spy(world, trace, rules, plan, *rest):
         plans.append((plan.copy(), world.servo_kp_h))
-        return real(world, trace, rules, plan, steps)
+        return real(world, trace, rules, plan, *rest)
 
     monkeypatch.setattr(mujoco_episode, "_run_chunked", spy)
     cfg = config_from_dict(with_physics(base(duration_s=1.0), engine="mujoco"))

@@ -215,10 +215,6 @@ def _check_ranges(c: ExperimentConfig) -> None:
             all(abs(p.slope_rad + math.radians(s)) < 0.5 for s in slope),
             f"perturbations.slope_deg: {list(slope)} plus physics.slope_rad leaves +-0.5 rad",
         )
-        need(
-            p.engine == "pybullet" or "push_impulse_n_s" not in pert.ranges,
-            "perturbations.push_impulse_n_s: pushes are applied in pybullet only (physics.engine: mujoco)",
-        )
 
 
 def config_from_dict(data: dict[str, Any], source_path: str = "") -> ExperimentConfig:

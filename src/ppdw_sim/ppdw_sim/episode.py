@@ -84,9 +84,9 @@ class Episode:
         if self.config.physics.engine == "mujoco":
             from ppdw_sim.mujoco_episode import run_mujoco
 
-            if self.push is not None:
-                raise ValueError("push: the MuJoCo episode applies no pushes (use physics.engine: pybullet)")
-            return run_mujoco(self.spec, self.config, on_frame, max(1, frame_every), self.latency_steps)
+            return run_mujoco(
+                self.spec, self.config, on_frame, max(1, frame_every), self.latency_steps, self.push
+            )
         world = World(self.spec, self.config.physics, renderable=renderable)
         try:
             return self._run(world, on_frame, max(1, frame_every))

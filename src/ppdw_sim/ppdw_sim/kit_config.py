@@ -89,7 +89,6 @@ def check_actuator(c: Any, need: Callable[[bool, str], None]) -> None:
         need(getattr(a, name) > 0.0, f"actuator.{name}: {getattr(a, name)} must be > 0")
     need(a.deadband_rad >= 0.0, "actuator.deadband_rad must be >= 0")
     need(a.amplitude_max_rad < a.travel_rad, "actuator.amplitude_max_rad must be < actuator.travel_rad")
-    need(p.engine == "pybullet", "actuator: the servo model runs in pybullet only, not in MuJoCo")
     need(
         0.0 < p.oscillator_torque_limit_nm <= a.stall_torque_nm,
         "physics.oscillator_torque_limit_nm: with an actuator, at most its stall_torque_nm",

@@ -34,6 +34,7 @@ from ppdw_sim.control import Compliance, Oscillator
 
 GROUND = "ground"
 ROTOR = "rotor_"  # + joint name: the servo rotor hinge of an oscillator joint
+SERVO = "servo_"  # + joint name: the servo tendon (joint - rotor) of an oscillator joint
 SERVO_ROTOR_ARMATURE = 1e6  # kg m^2: the torque limit moves the rotor by < 1e-6 rad/s per step
 SERVO_IMPEDANCE = 0.9999  # solimpfriction d: the velocity constraint is met within 1e-4
 
@@ -105,6 +106,25 @@ def _body_xml(spec: WalkerSpec, link: LinkSpec, parent_frame: np.ndarray | None,
     return lines
 
 
+def servo_rotor_xml(joint: str) -> str:
+    """The world-attached rotor body + hinge (``rotor_<joint>``) of one servo (module doc)."""
+    return (
+        f'<body name={quoteattr(ROTOR + joint)}><joint name={quoteattr(ROTOR + joint)} type="hinge" '
+        f'armature="{_f(SERVO_ROTOR_ARMATURE)}"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body>'
+    )
+
+
+def servo_tendon_xml(joint: str, torque_limit_nm: float, timestep_s: float) -> str:
+    """The fixed tendon ``servo_<joint>`` = joint - rotor whose friction loss is the servo (module doc)."""
+    imp = _f(SERVO_IMPEDANCE)
+    return (
+        f'<fixed name={quoteattr(SERVO + joint)} frictionloss="{_f(torque_limit_nm)}" '
+        f'solreffriction="-1e-12 {_f(-1.0 / timestep_s)}" solimpfriction="{imp} {imp} 0.001 0.5 2">'
+        f'<joint joint={quoteattr(joint)} coef="1"/><joint joint={quoteattr(ROTOR + joint)} coef="-1"/>'
+        "</fixed>"
+    )
+
+
 def to_mjcf(spec: WalkerSpec, physics: PhysicsConfig, model_name: str | None = None) -> str:
     """MJCF XML text of a walker on the configured ground (slope, gravity, time step, friction)."""
     name = model_name or f"ppdw_{spec.family}"
@@ -123,22 +143,13 @@ def to_mjcf(spec: WalkerSpec, physics: PhysicsConfig, model_name: str | None = N
     ]
     out.extend(_body_xml(spec, spec.root, None, "    "))
     actuated = [j for j in spec.movable_joints if isinstance(j.controller, Oscillator)]
-    for j in actuated:
-        out.append(
-            f'    <body name={quoteattr(ROTOR + j.name)}><joint name={quoteattr(ROTOR + j.name)} type="hinge" '
-            f'armature="{_f(SERVO_ROTOR_ARMATURE)}"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body>'
-        )
+    out.extend("    " + servo_rotor_xml(j.name) for j in actuated)
     out.append("  </worldbody>")
     if actuated:
-        limit = _f(physics.oscillator_torque_limit_nm)
-        imp = _f(SERVO_IMPEDANCE)
         out.append("  <tendon>")
         for j in actuated:
             out.append(
-                f'    <fixed name={quoteattr("servo_" + j.name)} frictionloss="{limit}" '
-                f'solreffriction="-1e-12 {_f(-1.0 / physics.timestep_s)}" solimpfriction="{imp} {imp} 0.001 0.5 2">'
-                f'<joint joint={quoteattr(j.name)} coef="1"/><joint joint={quoteattr(ROTOR + j.name)} coef="-1"/>'
-                "</fixed>"
+                "    " + servo_tendon_xml(j.name, physics.oscillator_torque_limit_nm, physics.timestep_s)
             )
         out.append("  </tendon>")
     out.append("  <sensor>")

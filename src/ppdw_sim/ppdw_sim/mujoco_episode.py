@@ -32,6 +32,7 @@ from ppdw_sim.body import WalkerSpec
 from ppdw_sim.config import ExperimentConfig
 from ppdw_sim.mujoco_world import World
 from ppdw_sim.outcome import EpisodeResult, episode_result
+from ppdw_sim.servo_model import ServoJoints, ServoLimits
 
 log = logging.getLogger(__name__)
 
@@ -130,10 +131,42 @@ def _integrals(world: World, trace: _Trace, k: int, dt: float) -> tuple[float, f
     return work, travel
 
 
+def _servo_command(world: World, config: ExperimentConfig, trace: _Trace, latency_steps: int):
+    """With an ``actuator:`` block, command(k): before step k, the RC servo model's velocity motors
+    (servo_model.ServoJoints, the torque of step k - 1 as the motor's last torque), as episode.py
+    commands them in pybullet; else None (the oscillators' position servo plan)."""
+    limits = ServoLimits.from_config(config)
+    if limits is None or not world.actuated:
+        return None
+    dt = config.physics.timestep_s
+    servo = ServoJoints(limits, [world.start_inertias[j.name] for j in world.actuated], dt)
+    oscillators = [j.controller for j in world.actuated]
+    hold = [o.target_rad(0.0) for o in oscillators]  # the held first target while k <= latency
+    qpos, qvel = world.data.qpos, world.data.qvel
+    qadr, vadr = world.servo_qadr.tolist(), world.servo_vadr.tolist()
+    first = [0.0] * len(oscillators)
+
+    def command(k: int) -> None:
+        t_cmd = servo.command_time_s((k - latency_steps) * dt) if k > latency_steps else None
+        targets = hold if t_cmd is None else [o.target_rad(t_cmd) for o in oscillators]
+        last_tau = trace.tau[k - 2].tolist() if k > 1 else first
+        speeds, caps = servo.commands(targets, [qpos[i] for i in qadr], [qvel[i] for i in vadr], last_tau)
+        world.set_velocity_motors(speeds, caps)
+
+    return command
+
+
 def run_mujoco(
-    spec: WalkerSpec, config: ExperimentConfig, on_frame=None, frame_every: int = 1, latency_steps: int = 0
+    spec: WalkerSpec,
+    config: ExperimentConfig,
+    on_frame=None,
+    frame_every: int = 1,
+    latency_steps: int = 0,
+    push: tuple[int, np.ndarray] | None = None,
 ) -> EpisodeResult:
-    """Simulate one episode in MuJoCo; on_frame(t_s, world, q, dq, tau) as in episode.Episode.run."""
+    """Simulate one episode in MuJoCo; on_frame(t_s, world, q, dq, tau) as in episode.Episode.run;
+    ``push`` (step k, impulse N s): the force impulse / dt on the root link's centre of mass during
+    step k (xfrc_applied, as pybullet's applyExternalForce at the base position in episode.py)."""
     world = World(spec, config.physics)
     dt = config.physics.timestep_s
     steps = int(round(config.duration_s / dt))
@@ -143,12 +176,21 @@ def run_mujoco(
         plan[:latency_steps] = held
     trace = _Trace(world, steps)
     rules = _Rules(world, config, trace)
+    command = _servo_command(world, config, trace, latency_steps)
+    if command is None:
+        command = (lambda k: world.set_servo(plan[k - 1])) if world.actuated else (lambda k: None)
+        fast = world.servo_kv == 1.0 and len(world.actuated) <= 4  # the plan inlined in _run_chunked
+    else:
+        fast = False
+    kick = (-1, None) if push is None else (int(push[0]), np.asarray(push[1], dtype=float) / dt)
     idx = [world.joint_index[j.name] for j in spec.movable_joints]
     if on_frame:
         on_frame(0.0, world, *world.joint_states(idx))
-        k, terminated = _run_stepwise(world, trace, rules, plan, steps, on_frame, frame_every, idx, dt)
+        k, terminated = _run_stepwise(
+            world, trace, rules, command, kick, steps, on_frame, frame_every, idx, dt
+        )
     else:
-        k, terminated = _run_chunked(world, trace, rules, plan, steps)
+        k, terminated = _run_chunked(world, trace, rules, plan if fast else None, command, kick, steps)
     work, travel = _integrals(world, trace, k, dt)
     com = rules.com
     world.close()
@@ -158,11 +200,16 @@ def run_mujoco(
     )  # fmt: skip
 
 
-def _run_stepwise(world, trace, rules, plan, steps, on_frame, frame_every, idx, dt):
+def _run_stepwise(world, trace, rules, command, kick, steps, on_frame, frame_every, idx, dt):
     m, d = world.model, world.data
+    push_k, push_force = kick
     for k in range(1, steps + 1):
-        world.set_servo(plan[k - 1])
+        command(k)
+        if k == push_k:
+            d.xfrc_applied[world.root_body, :3] = push_force
         mujoco.mj_step(m, d)
+        if k == push_k:
+            d.xfrc_applied[world.root_body, :3] = 0.0
         trace.tau[k - 1] = world.servo_tau = world.servo_torques()
         mujoco.mj_forward(m, d)  # sensors and poses of state k (mj_step computed those of k - 1)
         trace.q[k], trace.v[k], trace.sensors[k] = d.qpos, d.qvel, d.sensordata
@@ -174,15 +221,18 @@ def _run_stepwise(world, trace, rules, plan, steps, on_frame, frame_every, idx, 
     return steps, None
 
 
-def _run_chunked(world, trace, rules, plan, steps):
+def _run_chunked(world, trace, rules, plan, command, kick, steps):
+    """plan: the servo plan to inline (kv = 1, at most 4 oscillators), else None (command(k))."""
     m, d = world.model, world.data
     step, q, v, sensors, tau = mujoco.mj_step, trace.q, trace.v, trace.sensors, trace.tau
     qpos, qvel, sensordata, qfrc = d.qpos, d.qvel, d.sensordata, d.qfrc_constraint  # live views
     kp_h = world.servo_kp_h
     # World.set_servo / servo_torques inlined with scalar indices (the same float operations)
     servos = list(zip(world.rotor_vadr.tolist(), world.servo_qadr.tolist(), strict=True))
-    inline = world.servo_kv == 1.0 and len(servos) <= 4
-    plan_rows = plan.tolist()
+    inline = plan is not None
+    plan_rows = plan.tolist() if inline else []
+    push_k, push_force = kick
+    xfrc, root = d.xfrc_applied, world.root_body
     # the fall and crawl rules on the step's sensors as they arrive: a chunk stops one step after
     # an ending step instead of running to its end (rules.first then finds that step as always)
     # on a slope the height is along the ground normal: only the chunk-end rules.first applies
@@ -198,8 +248,12 @@ def _run_chunked(world, trace, rules, plan, steps):
                 for i, (ra, qa) in enumerate(servos):
                     qvel[ra] = row[i] - kp_h * qpos[qa]
             else:
-                world.set_servo(plan[k - 1])
+                command(k)
+            if k == push_k:
+                xfrc[root, :3] = push_force
             step(m, d)
+            if k == push_k:
+                xfrc[root, :3] = 0.0
             if inline:
                 for i, (ra, _) in enumerate(servos):
                     tau[k - 1, i] = -qfrc[ra]

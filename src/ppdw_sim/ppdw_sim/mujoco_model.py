@@ -22,7 +22,7 @@ import numpy as np
 from ppdw_sim.body import LinkSpec, WalkerSpec
 from ppdw_sim.config import PhysicsConfig
 from ppdw_sim.control import Compliance, Oscillator
-from ppdw_sim.mjcf import GROUND, quaternion_wxyz, to_mjcf
+from ppdw_sim.mjcf import GROUND, SERVO, quaternion_wxyz, to_mjcf
 
 _TEMPLATES: dict[tuple, mujoco.MjSpec] = {}
 _MAX_TEMPLATES = 64  # structures kept per process (a family has a few)
@@ -82,7 +82,7 @@ def _set_numbers(mj: mujoco.MjSpec, spec: WalkerSpec, physics: PhysicsConfig) ->
     _set_link(mj, spec, spec.root, None)
     for j in spec.movable_joints:
         if isinstance(j.controller, Oscillator):
-            tendon = mj.tendon("servo_" + j.name)
+            tendon = mj.tendon(SERVO + j.name)
             tendon.frictionloss = physics.oscillator_torque_limit_nm
             tendon.solref_friction = [-1e-12, -1.0 / physics.timestep_s]
 

@@ -44,7 +44,7 @@ from ppdw_sim.body import WalkerSpec
 from ppdw_sim.config import PhysicsConfig
 from ppdw_sim.control import Compliance, Oscillator
 from ppdw_sim.joint_model import regime
-from ppdw_sim.mjcf import GROUND, ROTOR
+from ppdw_sim.mjcf import GROUND, ROTOR, SERVO
 from ppdw_sim.mujoco_model import acquire_data, build_model, release_data
 
 log = logging.getLogger(__name__)
@@ -95,6 +95,16 @@ def compliant_damping(joint: Compliance, inertia_kg_m2: float, timestep_s: float
     return joint.viscosity + (timestep_s * joint.elasticity if stiff else 0.0), stiff
 
 
+def apply_velocity_motors(
+    model: mujoco.MjModel, data: mujoco.MjData, rotor_vadr, tendons, speeds_rad_s, force_limits_nm
+) -> None:
+    """Servo constraints (mjcf.servo_tendon_xml) as velocity motors for the next step: each rotor turns
+    at its target velocity (rad/s) and its tendon's friction loss, the force the constraint may use
+    to make the joint follow, is the force limit (N m; 0 removes the constraint: no motor torque)."""
+    data.qvel[rotor_vadr] = speeds_rad_s
+    model.tendon_frictionloss[tendons] = force_limits_nm
+
+
 class World:
     """One MuJoCo model and data holding the ground and one walker; close() releases it."""
 
@@ -137,6 +147,11 @@ class World:
         self.servo_qadr = np.array([int(m.jnt_qposadr[i]) for i in act], dtype=int)
         self.servo_vadr = np.array([int(m.jnt_dofadr[i]) for i in act], dtype=int)
         self.rotor_vadr = np.array([int(m.jnt_dofadr[i]) for i in rotors], dtype=int)
+        self.servo_tendons = np.array(
+            [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TENDON, SERVO + j.name) for j in self.actuated],
+            dtype=int,
+        )
+        self.root_body = self.link_index[spec.root.name]
         self.servo_kv = physics.oscillator_velocity_gain
         self.servo_kp_h = physics.oscillator_position_gain / h  # 1/s
         self.servo_tau = np.zeros(len(self.actuated))  # N m: the servo torques of the last step
@@ -157,6 +172,13 @@ class World:
         if self.servo_kv != 1.0:
             target += (1.0 - self.servo_kv) * d.qvel[self.servo_vadr]
         d.qvel[self.rotor_vadr] = target
+
+    def set_velocity_motors(self, speeds_rad_s, force_limits_nm) -> None:
+        """Before a step: drive the oscillator joints as pybullet's VELOCITY_CONTROL motors do (the RC
+        servo model, servo_model.ServoJoints.commands): target velocities with at most those forces."""
+        apply_velocity_motors(
+            self.model, self.data, self.rotor_vadr, self.servo_tendons, speeds_rad_s, force_limits_nm
+        )
 
     def servo_torques(self) -> np.ndarray:
         """The servo torques (N m) of the oscillators during the last mj_step (read before any mj_forward)."""

@@ -12,7 +12,7 @@ value), and ``conditions``, the number of conditions per generation. Kinds (unit
 * ``latency_s`` (s): the oscillator targets are delayed by round(latency_s / timestep_s) steps (the
   servo holds the first target, at rest, until the first delayed command arrives);
 * ``push_impulse_n_s`` (N s), ``push_time_s`` (s), ``push_yaw_deg`` (deg, 0 = +x, default
-  [-180, 180]): one horizontal impulse on the root link at that time (pybullet only; a push
+  [-180, 180]): one horizontal impulse on the root link at that time (a push
   time after the episode's end, or after its termination, never comes).
 
 :func:`draw_conditions` draws them from ``numpy.random.default_rng(SeedSequence(seed,

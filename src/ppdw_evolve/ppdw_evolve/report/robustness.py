@@ -209,7 +209,7 @@ def run_robustness(
     for n in names:
         try:
             configs[n] = variant_config(config, n)
-        except ConfigError as exc:  # a servo (actuator block) has no MuJoCo model: that column is "-"
+        except ConfigError as exc:  # a config the other engine cannot take: that column is "-"
             if n != OTHER_ENGINE:
                 raise
             log.info("robustness: no '%s' check: %s", n, exc)
