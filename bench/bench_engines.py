@@ -6,7 +6,11 @@ table runs the same genomes with the terminations relaxed so every episode lasts
 evolved population costs): the per-step speed of the two engines. Workers get the parsed config
 once, as the local backend's pool does.
 
-    python bench/bench_engines.py [--episodes N] [--config configs/exp2_single_actuator.yaml]
+    python bench/bench_engines.py [--episodes N] [--rounds R] [--config configs/exp2_single_actuator.yaml]
+
+Wall-clock rates on a shared (virtual) machine drift by 10-20 % from one minute to the next, so
+each worker count runs R rounds with the engines alternating and reports the median per-round
+ratio and its range.
 """
 
 from __future__ import annotations
@@ -39,19 +43,48 @@ def full_length(config: dict) -> dict:
     return config_from_dict(d).to_dict()
 
 
-def episodes_per_s(config: dict, genomes: list[list[float]], workers: int) -> float:
-    """Episodes per second over the genomes with that many worker processes (pool start excluded)."""
+def rates(
+    configs: dict[str, dict], genomes: list[list[float]], workers: int, rounds: int
+) -> dict[str, list[float]]:
+    """Episodes per second of each config, ``rounds`` times, in one pool of that many processes
+    (started and warmed up with both engines first). The engines alternate, and which goes first
+    alternates by round, so a slow spell of the machine hits both alike; the per-round ratio is
+    what to read, not one long run per engine."""
     parts = [genomes[i::workers] for i in range(workers)]
+    out: dict[str, list[float]] = {e: [] for e in configs}
     with ProcessPoolExecutor(workers) as pool:
-        list(pool.map(_batch, [(config, p[:2]) for p in parts]))  # warm up (imports, first world)
-        start = time.perf_counter()
-        list(pool.map(_batch, [(config, p) for p in parts]))
-        return len(genomes) / (time.perf_counter() - start)
+        for c in configs.values():  # warm up (imports, first world, model templates)
+            list(pool.map(_batch, [(c, p[:2]) for p in parts]))
+        for r in range(rounds):
+            order = list(configs) if r % 2 == 0 else list(reversed(configs))
+            for e in order:
+                start = time.perf_counter()
+                list(pool.map(_batch, [(configs[e], p) for p in parts]))
+                out[e].append(len(genomes) / (time.perf_counter() - start))
+    return out
+
+
+def table(configs: dict[str, dict], genomes: list[list[float]], rounds: int, goal: str) -> dict[int, dict]:
+    """Print workers, median episodes/s per engine and the median per-round ratio (with its range)."""
+    print(
+        f"{'workers':>7} {'pybullet ep/s':>14} {'mujoco ep/s':>12} {'ratio (median, min-max of ' + str(rounds) + ' rounds)':>40}"
+    )
+    medians = {}
+    for workers in (1, 2):
+        r = rates(configs, genomes, workers, rounds)
+        ratios = [m / p for m, p in zip(r["mujoco"], r["pybullet"], strict=True)]
+        medians[workers] = {e: float(np.median(v)) for e, v in r.items()}
+        print(
+            f"{workers:7d} {medians[workers]['pybullet']:14.2f} {medians[workers]['mujoco']:12.2f} "
+            f"{np.median(ratios):10.2f}x ({min(ratios):.2f}-{max(ratios):.2f}){goal}"
+        )
+    return medians
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--episodes", type=int, default=60)
+    ap.add_argument("--episodes", type=int, default=120)
+    ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--config", default=str(REPO / "configs" / "exp2_single_actuator.yaml"))
     args = ap.parse_args()
     base = load_config(args.config)
@@ -64,35 +97,26 @@ def main() -> None:
         configs[engine] = config_from_dict(d).to_dict()
     ends, cpu = {}, {}
     for e in configs:
+        _batch((configs[e], genomes[:2]))  # first-use imports and templates
         start = time.process_time()
         ends[e] = _batch((configs[e], genomes))
         cpu[e] = (time.process_time() - start) / len(genomes) * 1e3
-    # CPU time per episode in this process: the ratio a loaded machine does not distort
+    # CPU time per episode in this process: the ratio a loaded machine distorts least
     print(
-        f"CPU per episode (1 process): pybullet {cpu['pybullet']:.1f} ms, mujoco {cpu['mujoco']:.1f} ms, "
-        f"ratio {cpu['pybullet'] / cpu['mujoco']:.2f}x (goal >= 4x; includes first-use imports/templates)"
+        f"{base.name}: CPU per episode (1 process): pybullet {cpu['pybullet']:.1f} ms, mujoco {cpu['mujoco']:.1f} ms, "
+        f"ratio {cpu['pybullet'] / cpu['mujoco']:.2f}x"
     )
     for e, t in ends.items():
         completed = sum(x is None for x in t)
         print(f"{e}: {completed}/{len(t)} random genomes complete the {base.duration_s:g} s episode")
-    print(f"{'workers':>7} {'pybullet ep/s':>14} {'mujoco ep/s':>12} {'ratio':>6}")
-    rate = {}
-    for workers in (1, 2):
-        rate[workers] = {e: episodes_per_s(configs[e], genomes, workers) for e in configs}
-        r = rate[workers]
-        print(
-            f"{workers:7d} {r['pybullet']:14.1f} {r['mujoco']:12.1f} {r['mujoco'] / r['pybullet']:5.2f}x (goal >= 4x)"
-        )
+    rate = table(configs, genomes, args.rounds, " (goal >= 4x)")
     for e in configs:
         hours = PAPER_EXP2_EPISODES / rate[2][e] / 3600.0
         print(f"paper-scale exp2 ({PAPER_EXP2_EPISODES:,} episodes) on 2 cores with {e}: {hours:.1f} h")
     full = {e: full_length(c) for e, c in configs.items()}
-    some = genomes[: max(4, len(genomes) // 4)]
+    some = genomes[: max(4, len(genomes) // 8)]
     print(f"full-length {base.duration_s:g} s episodes ({len(some)} of the genomes, terminations relaxed):")
-    print(f"{'workers':>7} {'pybullet ep/s':>14} {'mujoco ep/s':>12} {'ratio':>6}")
-    for workers in (1, 2):
-        r = {e: episodes_per_s(full[e], some, workers) for e in full}
-        print(f"{workers:7d} {r['pybullet']:14.2f} {r['mujoco']:12.2f} {r['mujoco'] / r['pybullet']:5.2f}x")
+    table(full, some, max(3, args.rounds // 2), "")
 
 
 if __name__ == "__main__":

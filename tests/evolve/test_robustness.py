@@ -13,6 +13,7 @@ from ppdw_evolve.report.robustness import VARIANT_NAMES, evaluate_variant, varia
 from ppdw_evolve.store.results import ResultsStore
 from ppdw_sim.config import load_config
 from ppdw_sim.evaluate import evaluate_loci
+from ppdw_sim.genome import gene_table
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -50,6 +51,16 @@ def test_variant_configs_change_one_thing():
         }
     with pytest.raises(ValueError, match="unknown perturbation"):
         variant_config(cfg, "gravity x2")
+
+
+def test_the_bottle_walker_is_checked_in_the_other_engine_too():
+    """The RC servo model runs in MuJoCo as well: the kit's 'other engine' column is a real episode."""
+    cfg = load_config(REPO / "configs/bottle_ppdw.yaml").with_overrides(duration_s=1.0)
+    loci = [0.0] * len(gene_table(cfg.body))
+    other = variant_config(cfg, "other engine")
+    assert other["physics"]["engine"] == "mujoco" and other["actuator"] == cfg.to_dict()["actuator"]
+    mj, pb = evaluate_variant(other, loci), evaluate_variant(variant_config(cfg, "nominal"), loci)
+    assert mj["sim_time_s"] > 0.0 and mj != pb
 
 
 def test_evaluate_variant_matches_the_stored_result(tiny_db):
