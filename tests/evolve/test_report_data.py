@@ -144,3 +144,35 @@ def test_damper_shortfall_counts_the_steps_a_damper_delivers_less_than_half_of_c
     s = damper_shortfall(q, v, slipping, k, c)
     assert (s.moving, s.weak) == (3, 2) and s.median_ratio == pytest.approx(0.2)
     assert damper_shortfall(q, v, exact, k, 1.0).moving == 0  # c |v| below MIN_DAMPER_NM everywhere
+
+
+def test_report_sections_share_one_re_simulation_of_a_walker(monkeypatch):
+    """record_trajectory (Figs. 6-7, passive swing) and the damper check read one cached walk, equal
+    to a direct re-simulation; another config object is another walk."""
+    from pathlib import Path
+
+    from ppdw_evolve.report import sim
+    from ppdw_sim.config import load_config
+    from ppdw_sim.episode import Episode
+    from ppdw_sim.families import decode_for
+    from ppdw_sim.genome import random_loci
+
+    repo = Path(__file__).resolve().parents[2]
+    config = load_config(repo / "configs" / "exp1_biped.yaml").with_overrides(duration_s=0.5)
+    spec = decode_for(config, random_loci(config.body, np.random.default_rng(3)).tolist())
+    direct: list[tuple] = []
+    result = Episode(spec, config).run(on_frame=lambda t, w, q, dq, tau: direct.append((t, q, dq, tau)))
+    runs = []
+    real_run = Episode.run
+    monkeypatch.setattr(Episode, "run", lambda self, *a, **k: runs.append(1) or real_run(self, *a, **k))
+    traj = sim.record_trajectory(spec, config, "a")
+    rec = sim.joint_record(spec, config)
+    again = sim.record_trajectory(spec, config, "b")
+    assert len(runs) == 1 and again.label == "b" and again.result == traj.result == result.to_dict()
+    assert np.array_equal(rec.t_s, [d[0] for d in direct])
+    for k, arr in enumerate((rec.q_rad, rec.v_rad_s, rec.tau_nm), start=1):
+        assert np.array_equal(arr, np.array([d[k] for d in direct]))
+    for name, angles in traj.angles_rad.items():
+        assert np.array_equal(angles, rec.q_rad[:, rec.names.index(name)])
+    sim.joint_record(spec, config.with_overrides(duration_s=0.3))
+    assert len(runs) == 2

@@ -16,10 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 from ppdw_sim.control import Compliance
-from ppdw_sim.episode import Episode
 
 from ppdw_evolve.report import data
 from ppdw_evolve.report import markdown as md
+from ppdw_evolve.report.sim import joint_record
 
 MOVING_RAD_S = 0.5  # a joint this fast is moving
 MIN_DAMPER_NM = 5.0  # ... and its damper should push with at least this much
@@ -53,9 +53,8 @@ def damper_shortfall(
 def walker_shortfall(w: data.Walker, run: data.RunData) -> tuple[list[str], Shortfall]:
     """Re-simulate one walker; its compliant joints (label) and their pooled shortfall."""
     joints = [(i, j) for i, j in enumerate(w.spec.movable_joints) if isinstance(j.controller, Compliance)]
-    rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
-    Episode(w.spec, run.config).run(on_frame=lambda t, world, q, dq, tau: rows.append((q, dq, tau)))
-    q, v, tau = (np.array([r[k] for r in rows[1:]]) for k in range(3))
+    rec = joint_record(w.spec, run.config)  # the walk the other sections re-simulated
+    q, v, tau = rec.q_rad[1:], rec.v_rad_s[1:], rec.tau_nm[1:]
     moving = weak = 0
     ratios: list[float] = []
     for i, j in joints:

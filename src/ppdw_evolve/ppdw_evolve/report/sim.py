@@ -49,22 +49,53 @@ def plotted_joints(spec: WalkerSpec) -> dict[str, str]:
     return out
 
 
-def record_trajectory(spec: WalkerSpec, config: ExperimentConfig, label: str) -> Trajectory:
-    """Re-simulate the walker and record its hip and knee angles every time step."""
-    roles = plotted_joints(spec)
-    order = [j.name for j in spec.movable_joints]
-    cols = {role: order.index(name) for role, name in roles.items()}
+@dataclass(frozen=True)
+class JointRecord:
+    """Every movable joint of one re-simulated walker, each time step (row 0 is t = 0): angles (rad),
+    velocities (rad/s), torques (N m, episode.Episode.run's on_frame), and the episode result."""
+
+    names: tuple[str, ...]
+    t_s: np.ndarray
+    q_rad: np.ndarray
+    v_rad_s: np.ndarray
+    tau_nm: np.ndarray
+    result: dict
+
+
+_RECORDS: dict[tuple[int, int], tuple[WalkerSpec, ExperimentConfig, JointRecord]] = {}
+_MAX_RECORDS = 64  # walkers kept per process (a report re-simulates each seed's best)
+
+
+def joint_record(spec: WalkerSpec, config: ExperimentConfig) -> JointRecord:
+    """Re-simulate the walker with every joint recorded; once per (spec, config) objects in a process,
+    so the report's sections that look at the same walker (Figs. 6-7, passive swing, dampers) share
+    one simulation (it is deterministic: a second run would give the same numbers)."""
+    key = (id(spec), id(config))
+    hit = _RECORDS.get(key)
+    if hit is not None and hit[0] is spec and hit[1] is config:
+        return hit[2]
     ts: list[float] = []
-    rows: list[np.ndarray] = []
+    rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
 
     def on_frame(t_s, world, q, dq, tau) -> None:
         ts.append(t_s)
-        rows.append(np.array([q[cols[r]] for r in roles]))
+        rows.append((np.array(q), np.array(dq), np.array(tau)))
 
     result = Episode(spec, config).run(on_frame=on_frame).to_dict()
-    arr = np.array(rows) if rows else np.zeros((0, len(roles)))
-    angles = {roles[r]: arr[:, k] for k, r in enumerate(roles)}
-    return Trajectory(label, np.array(ts), angles, result, spec.gait.cycle_s)
+    n = len(spec.movable_joints)
+    q, v, tau = (np.array([r[k] for r in rows]) if rows else np.zeros((0, n)) for k in range(3))
+    record = JointRecord(tuple(j.name for j in spec.movable_joints), np.array(ts), q, v, tau, result)
+    if len(_RECORDS) >= _MAX_RECORDS:
+        _RECORDS.pop(next(iter(_RECORDS)))
+    _RECORDS[key] = (spec, config, record)
+    return record
+
+
+def record_trajectory(spec: WalkerSpec, config: ExperimentConfig, label: str) -> Trajectory:
+    """The walker's hip and knee angles every time step (from :func:`joint_record`)."""
+    rec = joint_record(spec, config)
+    angles = {name: rec.q_rad[:, rec.names.index(name)] for name in plotted_joints(spec).values()}
+    return Trajectory(label, rec.t_s, angles, rec.result, spec.gait.cycle_s)
 
 
 def spectrum(t_s: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
