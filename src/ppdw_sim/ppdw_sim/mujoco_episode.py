@@ -227,10 +227,15 @@ def _run_chunked(world, trace, rules, plan, command, kick, steps):
     step, q, v, sensors, tau = mujoco.mj_step, trace.q, trace.v, trace.sensors, trace.tau
     qpos, qvel, sensordata, qfrc = d.qpos, d.qvel, d.sensordata, d.qfrc_constraint  # live views
     kp_h = world.servo_kp_h
-    # World.set_servo / servo_torques inlined with scalar indices (the same float operations)
-    servos = list(zip(world.rotor_vadr.tolist(), world.servo_qadr.tolist(), strict=True))
+    # World.set_servo / servo_torques inlined with scalar indices (the same float operations);
+    # one oscillator (the single-actuator bodies) without the inner loop
+    rotors, angles = world.rotor_vadr.tolist(), world.servo_qadr.tolist()
     inline = plan is not None
-    plan_rows = plan.tolist() if inline else []
+    one = inline and len(rotors) == 1
+    r0, a0 = (rotors[0], angles[0]) if one else (-1, -1)
+    plan0 = plan[:, 0].tolist() if one else []
+    plan_rows = plan.tolist() if inline and not one else []
+    servos = list(enumerate(zip(rotors, angles, strict=True)))
     push_k, push_force = kick
     xfrc, root = d.xfrc_applied, world.root_body
     # the fall and crawl rules on the step's sensors as they arrive: a chunk stops one step after
@@ -243,9 +248,11 @@ def _run_chunked(world, trace, rules, plan, command, kick, steps):
     while a < steps:
         n = min(CHUNK_STEPS, steps - a)
         for k in range(a + 1, a + n + 1):
-            if inline:
+            if one:
+                qvel[r0] = plan0[k - 1] - kp_h * qpos[a0]
+            elif inline:
                 row = plan_rows[k - 1]
-                for i, (ra, qa) in enumerate(servos):
+                for i, (ra, qa) in servos:
                     qvel[ra] = row[i] - kp_h * qpos[qa]
             else:
                 command(k)
@@ -254,14 +261,22 @@ def _run_chunked(world, trace, rules, plan, command, kick, steps):
             step(m, d)
             if k == push_k:
                 xfrc[root, :3] = 0.0
-            if inline:
-                for i, (ra, _) in enumerate(servos):
+            if one:
+                tau[k - 1, 0] = -qfrc[r0]
+            elif inline:
+                for i, (ra, _) in servos:
                     tau[k - 1, i] = -qfrc[ra]
             else:
                 tau[k - 1] = world.servo_torques()
             q[k], v[k] = qpos, qvel
             sensors[k - 1] = sensordata  # mj_step's sensors are those of the step's start
-            if sensordata[com_z] < fall_z or any(sensordata[i] > 0 for i in touch):
+            ended = sensordata[com_z] < fall_z
+            if not ended:
+                for i in touch:
+                    if sensordata[i] > 0:
+                        ended = True
+                        break
+            if ended:
                 n = k - a  # step k - 1 ends the episode (or an earlier one does)
                 break
         a += n
