@@ -1,8 +1,13 @@
 """Evaluation backends: a population of genomes in, one result dict per genome out, identical
 whatever the backend or worker count.
 
-* ``backends``: the ``Evaluator`` interface, the ``local`` process pool and the ``dask`` backend.
+* ``base``: the ``Evaluator`` interface, ``EvaluationError`` and the helpers every backend uses.
+* ``local``: the ``local`` backend, a process pool on this machine.
+* ``dask_backend``: the ``dask`` backend, ``distributed`` tasks.
+* ``backends``: ``make_evaluator`` (``local`` / ``dask`` by name) and the re-exported public names.
 * ``ros``: the ``ros`` backend, ``sim`` nodes in the ROS graph driven through the caller's node.
+* ``sim_processes``: the ``sim`` executables the ``ros`` backend starts and stops, and its view of
+  each node; ``tasks``: its book of genomes in flight (queue, results, re-queueing).
 * ``batch``: batches of genomes in flight (``Evaluator.submit`` / ``wait_first``).
 * ``cluster``: Dask scheduler connection and the per-worker code/config fingerprint check.
 * ``jobqueue``: cluster files and SLURM / PBS workers through dask-jobqueue.

@@ -79,7 +79,7 @@ def evaluate_checked(
     fn: Any, expected: str, config: Any, loci: list[float], conditions: list | None = None
 ) -> dict:
     """``fn(config, loci)`` on a Dask worker, after checking the worker's fingerprint; with
-    ``conditions``, the robust result over them (``backends.robust_task``)."""
+    ``conditions``, the robust result over them (``base.robust_task``)."""
     own = _CHECKED.get(expected)
     if own is None:
         own = _CHECKED[expected] = code_fingerprint(fn, config)
@@ -89,7 +89,7 @@ def evaluate_checked(
         raise WorkerMismatchError(explain_mismatch(get_worker().address, own, expected))
     if conditions is None:
         return fn(config, loci)
-    from ppdw_evolve.evaluation.backends import robust_task
+    from ppdw_evolve.evaluation.base import robust_task
 
     return robust_task(fn, config, loci, conditions)
 
@@ -107,7 +107,7 @@ def connect(address: str, timeout_s: float) -> Any:
     """A ``distributed.Client`` on the scheduler at ``address``; EvaluationError within ``timeout_s``."""
     from distributed import Client
 
-    from ppdw_evolve.evaluation.backends import EvaluationError
+    from ppdw_evolve.evaluation.base import EvaluationError
 
     try:
         return Client(address, timeout=f"{timeout_s}s")

@@ -16,20 +16,17 @@ parameter (their JSON list; "" = nominal) in the same request, and a result coun
 echoes the same `condition_set`. Each batch (``submit``) carries its own conditions (concurrent
 seeds: different sets on the same nodes); queued and re-dispatched genomes keep theirs.
 
-The caller owns the rclpy node and must spin it in another thread while `evaluate` runs.
+The caller owns the rclpy node and must spin it in another thread while `evaluate` runs. The
+node processes live in ``sim_processes``, the bookkeeping of genomes in flight in ``tasks``.
 """
 
 from __future__ import annotations
 
-import ctypes
 import json
 import logging
-import os
-import signal
 import subprocess
 import threading
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -39,34 +36,13 @@ from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 from std_msgs.msg import String
 
-from ppdw_evolve.evaluation.backends import EvaluationError, Evaluator
+from ppdw_evolve.evaluation.base import EvaluationError, Evaluator
 from ppdw_evolve.evaluation.batch import Batch
+from ppdw_evolve.evaluation.sim_processes import SimWorker, spawn_sims, started_by_another_evolve, stop_sims
+from ppdw_evolve.evaluation.tasks import TaskTable
 
 log = logging.getLogger(__name__)
 RECORD_ONLY_KEYS = ("loci", "config", "episode", "condition_set")
-PR_SET_PDEATHSIG = 1
-try:  # loaded here, not in the child: between fork and exec only the prctl call runs
-    _LIBC: ctypes.CDLL | None = ctypes.CDLL("libc.so.6", use_errno=True)
-except OSError:
-    _LIBC = None
-
-
-def _die_with_parent() -> None:  # runs in the child between fork and exec
-    if _LIBC is not None:
-        _LIBC.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
-
-
-def sim_executable() -> Path:
-    """The installed `sim` executable (what `ros2 run ppdw_sim sim` starts)."""
-    from ament_index_python.packages import PackageNotFoundError, get_package_prefix
-
-    try:
-        path = Path(get_package_prefix("ppdw_sim")) / "lib" / "ppdw_sim" / "sim"
-    except PackageNotFoundError:
-        raise EvaluationError("ppdw_sim is not installed: source ros_ws/install/setup.bash") from None
-    if not path.exists():
-        raise EvaluationError(f"{path} missing: build the workspace")
-    return path
 
 
 def condition_set_json(conditions: list | None) -> str:
@@ -74,33 +50,6 @@ def condition_set_json(conditions: list | None) -> str:
     if conditions is None:
         return ""
     return json.dumps([c if isinstance(c, dict) else c.to_dict() for c in conditions], sort_keys=True)
-
-
-SPAWN_PREFIX = "ppdw_eval_"
-
-
-def started_by_another_evolve(fqn: str, own_pid: int | None = None) -> bool:
-    """True for a sim node another evolve process started for itself (/ppdw_eval_<pid>_<i>/sim)."""
-    first = fqn.strip("/").split("/")[0]
-    if not first.startswith(SPAWN_PREFIX):
-        return False
-    pid = first[len(SPAWN_PREFIX) :].split("_")[0]
-    return pid.isdigit() and int(pid) != (os.getpid() if own_pid is None else own_pid)
-
-
-@dataclass
-class SimWorker:
-    """One sim node: its fully qualified name, clients, and what it is doing."""
-
-    fqn: str
-    client: object
-    process: subprocess.Popen | None = None
-    in_flight: list[tuple[int, tuple[tuple[float, ...], str]]] = field(default_factory=list)
-    """(task id, (loci, condition set)) sent to it: the running one first, then its queued ones."""
-    since: float = 0.0  # when its first in-flight task started (sent to an idle node, or the last result)
-    alive: bool = True
-    ready: bool = False
-    retry_at: float = 0.0  # after a "busy" refusal, wait before sending again
 
 
 class RosEvaluator(Evaluator):
@@ -126,20 +75,14 @@ class RosEvaluator(Evaluator):
         self._sims: dict[str, SimWorker] = {}
         self._procs: list[subprocess.Popen] = []
         self.per_node = int(per_node)
-        self._results: dict[int, dict] = {}  # task id -> result
         self._error: str | None = None
-        # task id -> (loci, condition set), for every task not collected; a result counts for the
-        # tasks whose genome and condition set it echoes
-        self._tasks: dict[int, tuple[tuple[float, ...], str]] = {}
-        self._by_key: dict[tuple[tuple[float, ...], str], list[int]] = {}
-        self._next_id = 0
+        self._book = TaskTable()  # every genome submitted and not collected, and its result
         self._subs = []
-        self._queue: list[int] = []  # task ids waiting for a node, in submission order
         found: dict[str, subprocess.Popen | None] = dict.fromkeys(self._discover(discover_s))
         if found:
             log.info("using %d sim node(s) found in the graph: %s", len(found), ", ".join(found))
         else:
-            found = self._spawn(workers)
+            found = spawn_sims(workers, self.config_path, self._procs)
         for fqn, proc in found.items():
             self._attach(fqn, proc)
         self._wait_ready(startup_timeout_s)
@@ -159,20 +102,6 @@ class RosEvaluator(Evaluator):
             if time.monotonic() > deadline:
                 return names
             time.sleep(0.1)
-
-    def _spawn(self, n: int) -> dict[str, subprocess.Popen]:
-        exe = sim_executable()
-        tag = f"{SPAWN_PREFIX}{os.getpid()}"
-        out: dict[str, subprocess.Popen] = {}
-        for i in range(n):
-            ns = f"/{tag}_{i}"
-            cmd = [str(exe), "--ros-args", "-r", f"__ns:={ns}", "-p", f"config:={self.config_path}",
-                   "-p", "joint_state_rate:=0.0", "--log-level", "warn"]  # fmt: skip
-            proc = subprocess.Popen(cmd, preexec_fn=_die_with_parent, stdin=subprocess.DEVNULL)
-            self._procs.append(proc)
-            out[f"{ns}/sim"] = proc
-        log.info("started %d sim node(s): %s", n, ", ".join(out))
-        return out
 
     def _attach(self, fqn: str, proc: subprocess.Popen | None) -> None:
         client = self.node.create_client(SetParameters, f"{fqn}/set_parameters")
@@ -239,8 +168,7 @@ class RosEvaluator(Evaluator):
             reason = failed[0].reason if failed else "no answer"
             w.in_flight = [(t, k) for t, k in w.in_flight if t != task]
             if "busy" in reason:  # its queue is full (an older node, or a late result): retry soon
-                if task in self._tasks and task not in self._results:
-                    self._queue.insert(0, task)
+                self._book.requeue([task])
                 w.retry_at = time.monotonic() + 0.05
             else:
                 self._error = f"sim {w.fqn} refused a genome: {reason}"
@@ -258,8 +186,7 @@ class RosEvaluator(Evaluator):
                 self._error = f"sim {w.fqn} failed on a genome: {record['error']}"
             else:  # the answer for its genome, or a late one for a genome re-queued elsewhere
                 result = {k: v for k, v in record.items() if k not in RECORD_ONLY_KEYS}
-                for task in self._by_key.get(key, ()):  # also identical genomes (results are deterministic)
-                    self._results.setdefault(task, dict(result))
+                self._book.record(key, result)  # also identical genomes (results are deterministic)
             done = next((i for i, (_, k) in enumerate(w.in_flight) if k == key), None)
             if done is not None:
                 del w.in_flight[done]
@@ -267,9 +194,7 @@ class RosEvaluator(Evaluator):
             self._cv.notify_all()
 
     def _requeue(self, w: SimWorker) -> None:
-        for task, _ in reversed(w.in_flight):
-            if task in self._tasks and task not in self._results:
-                self._queue.insert(0, task)
+        self._book.requeue([task for task, _ in w.in_flight])
         w.in_flight = []
 
     def _check_health(self) -> None:
@@ -303,14 +228,13 @@ class RosEvaluator(Evaluator):
         """Fill every ready node up to ``per_node`` genomes, each with its condition set (under the lock)."""
         now = time.monotonic()
         for w in self._sims.values():
-            while (w.alive and w.ready and self._queue and len(w.in_flight) < self.per_node
-                   and now >= w.retry_at):  # fmt: skip
-                task = self._queue.pop(0)
-                if task not in self._tasks or task in self._results:
-                    continue
+            while w.alive and w.ready and len(w.in_flight) < self.per_node and now >= w.retry_at:
+                queued = self._book.next_queued()
+                if queued is None:
+                    break
+                task, (loci, cset) = queued
                 if not w.in_flight:
                     w.since = now
-                loci, cset = self._tasks[task]
                 w.in_flight.append((task, (loci, cset)))
                 params = [
                     Parameter("conditions", Parameter.Type.STRING, cset),
@@ -327,25 +251,9 @@ class RosEvaluator(Evaluator):
         ids = []
         with self._cv:
             for row in rows.tolist():
-                task, self._next_id = self._next_id, self._next_id + 1
-                key = (tuple(row), cset)
-                self._tasks[task] = key
-                self._by_key.setdefault(key, []).append(task)
-                ids.append(task)
-                self._queue.append(task)
+                ids.append(self._book.add((tuple(row), cset)))
             self._dispatch()
         return Batch(rows, handle=ids, conditions=conditions)
-
-    def _forget(self, batch: Batch) -> None:
-        for task in batch.handle or []:
-            key = self._tasks.pop(task, None)
-            self._results.pop(task, None)
-            if key is not None:
-                left = [t for t in self._by_key.get(key, []) if t != task]
-                if left:
-                    self._by_key[key] = left
-                else:
-                    self._by_key.pop(key, None)
 
     def wait_first(self, batches) -> Batch:
         """The first batch whose genomes all have results (blocks; dispatches and checks health)."""
@@ -357,9 +265,9 @@ class RosEvaluator(Evaluator):
                 for b in batches:
                     if b.done:
                         return b
-                    if all(t in self._results for t in b.handle):
-                        b.results = [self._results[t] for t in b.handle]
-                        self._forget(b)
+                    results = self._book.collect(b.handle)
+                    if results is not None:
+                        b.results = results
                         return b
                 if not any(w.alive for w in self._sims.values()):
                     raise EvaluationError("every sim node is gone")
@@ -376,9 +284,7 @@ class RosEvaluator(Evaluator):
         """Drop the batches' tasks (those already on a node finish; their results are ignored)."""
         with self._cv:
             for b in batches:
-                gone = set(b.handle or [])
-                self._queue = [t for t in self._queue if t not in gone]
-                self._forget(b)
+                self._book.drop(b.handle or [])
 
     def evaluate(self, genomes: np.ndarray, conditions: list | None = None) -> list[dict]:
         """Results in input order (robust ones with ``conditions``); blocks until every genome has one."""
@@ -391,14 +297,5 @@ class RosEvaluator(Evaluator):
 
     def close(self) -> None:
         """Stop the sim processes this evaluator started (SIGINT, then SIGKILL)."""
-        for p in self._procs:
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-        deadline = time.monotonic() + 5.0
-        for p in self._procs:
-            try:
-                p.wait(timeout=max(0.1, deadline - time.monotonic()))
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
+        stop_sims(self._procs)
         self._procs.clear()

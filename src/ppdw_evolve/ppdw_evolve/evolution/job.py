@@ -15,7 +15,7 @@ from typing import Any
 import yaml
 from ppdw_sim.config import ConfigError, ExperimentConfig, load_config
 
-from ppdw_evolve.evaluation.backends import EvaluationError, Evaluator
+from ppdw_evolve.evaluation.base import EvaluationError, Evaluator
 from ppdw_evolve.evolution.progress import format_progress
 from ppdw_evolve.evolution.run import generation_record, run_evolution
 from ppdw_evolve.store.export import export_best
@@ -121,11 +121,13 @@ class EvolveJob:
             return RosEvaluator(
                 self.node, str(self._config_file()), s.workers, s.episode_timeout_s, s.discover_s
             )
-        from ppdw_evolve.evaluation.backends import DaskEvaluator, LocalEvaluator
-
         if s.backend == "local":
+            from ppdw_evolve.evaluation.local import LocalEvaluator
+
             return LocalEvaluator(self.config, workers=s.workers)
         if s.backend == "dask":
+            from ppdw_evolve.evaluation.dask_backend import DaskEvaluator
+
             spec = None
             if s.cluster:
                 from ppdw_evolve.evaluation.jobqueue import ClusterConfigError, load_cluster_spec

@@ -1,7 +1,7 @@
 """The run loop: for each seed, ask -> evaluate -> tell -> commit, resuming from the store; the
 generations of several seeds are in flight at once (``concurrent_seeds``).
 
-Pure (no ROS): the evolve node builds a config, an :class:`~ppdw_evolve.evaluation.backends.Evaluator` and a
+Pure (no ROS): the evolve node builds a config, an :class:`~ppdw_evolve.evaluation.base.Evaluator` and a
 :class:`~ppdw_evolve.store.results.ResultsStore` and calls :func:`run_evolution`.
 
 Resume: a seed whose last committed generation is ``g`` is continued by rebuilding the GA from the
@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from ppdw_sim.perturbation import generation_conditions
 
-from ppdw_evolve.evaluation.backends import Evaluator, check_results
+from ppdw_evolve.evaluation.base import Evaluator, check_results
 from ppdw_evolve.evaluation.batch import Batch
 from ppdw_evolve.evolution.ga import ElitistGA, population_digest, to_levels
 from ppdw_evolve.evolution.progress import GenerationProgress, format_progress

@@ -1,0 +1,162 @@
+"""The ``dask`` backend: ``distributed`` tasks, one per genome, on an embedded LocalCluster, a
+running scheduler, or a batch-queue cluster (SLURM / PBS through ``jobqueue``).
+
+Not named ``dask.py``: a module named like the ``dask`` package shadows it wherever this directory
+is on ``sys.path``.
+"""
+
+from __future__ import annotations
+
+import logging
+import uuid
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from ppdw_evolve.evaluation.base import (
+    EvalFn,
+    EvaluationError,
+    Evaluator,
+    check_results,
+    default_eval_fn,
+    genome_lists,
+)
+from ppdw_evolve.evaluation.batch import Batch, FutureTracker
+
+log = logging.getLogger(__name__)
+
+JOBQUEUE_WAIT_S = 6 * 3600.0
+"""How long a batch-queue cluster may take to start its first worker job (s)."""
+
+
+class DaskEvaluator(Evaluator):
+    """``distributed`` tasks, one per genome, on an embedded LocalCluster, ``scheduler_address``, or a
+    batch-queue cluster (``cluster``: a :class:`~ppdw_evolve.evaluation.cluster.ClusterSpec`).
+
+    Every task first checks that its worker runs the same code and config as this process
+    (:func:`~ppdw_evolve.evaluation.cluster.code_fingerprint`); ``warm_up`` checks every connected
+    worker and refuses the run with the difference.
+    """
+
+    def __init__(
+        self,
+        config: Any,
+        eval_fn: EvalFn | None = None,
+        workers: int = 1,
+        scheduler_address: str | None = None,
+        *,
+        cluster: Any = None,
+        connect_timeout_s: float = 10.0,
+        workers_timeout_s: float = 120.0,
+    ) -> None:
+        """Start (or connect to) the cluster and broadcast the config to its workers."""
+        from distributed import Client, LocalCluster
+
+        from ppdw_evolve.evaluation import cluster as clusters
+
+        if int(workers) != workers or workers < 1:
+            raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+        self.config = config
+        self.eval_fn = eval_fn or default_eval_fn()
+        self.workers_timeout_s = float(workers_timeout_s)
+        self._cluster = None
+        self._client = None
+        self._min_workers: int | None = None
+        self._fingerprint = clusters.code_fingerprint(self.eval_fn, config)
+        if scheduler_address:
+            self._client = clusters.connect(scheduler_address, connect_timeout_s)
+            self.workers = max(1, len(self._client.scheduler_info(n_workers=-1).get("workers", {})))
+        elif cluster is not None:
+            from ppdw_evolve.evaluation.jobqueue import start_jobqueue_cluster
+
+            self._cluster = start_jobqueue_cluster(cluster)
+            self._client = Client(self._cluster)
+            self.workers = int(cluster.jobs * cluster.processes)
+            self._min_workers = 1  # start with the first job; the others join as the queue runs them
+            self.workers_timeout_s = max(self.workers_timeout_s, JOBQUEUE_WAIT_S)
+        else:
+            self._cluster = LocalCluster(
+                n_workers=int(workers),
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.WARNING,
+                # No dashboard; its bare HTTP server on a free loopback port (not 8787, maybe taken).
+                scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
+            )
+            self._client = Client(self._cluster)
+            self.workers = int(workers)
+        self._tracker = FutureTracker(lambda f: f.status != "finished")
+        self._config_future = self._client.scatter(config, broadcast=True, hash=False)
+        log.info("dask evaluator: %d workers at %s", self.workers, self._client.scheduler.address)
+
+    def warm_up(self) -> None:
+        """Wait for the workers, then refuse the run if one runs other code or config (EvaluationError)."""
+        from ppdw_evolve.evaluation import cluster as clusters
+
+        wanted = self.workers if self._min_workers is None else self._min_workers
+        if self._min_workers is not None:
+            log.info("dask: waiting for the first of %d batch-queue workers", self.workers)
+        try:
+            self._client.wait_for_workers(wanted, timeout=self.workers_timeout_s)
+        except TimeoutError:
+            raise EvaluationError(
+                f"dask: fewer than {wanted} workers joined {self._client.scheduler.address} "
+                f"within {self.workers_timeout_s:.0f} s"
+            ) from None
+        problem = clusters.check_workers(self._client, self.eval_fn, self.config, self._fingerprint)
+        if problem:
+            raise EvaluationError(problem)
+
+    def evaluate(self, genomes: np.ndarray, conditions: Sequence[Any] | None = None) -> list[dict]:
+        """Results in input order; EvaluationError names the first failing genome."""
+        batch = self.submit(genomes, conditions)
+        try:
+            return self.wait_first([batch]).results or []
+        except BaseException:
+            self.cancel([batch])
+            raise
+
+    def submit(self, genomes: np.ndarray, conditions: Sequence[Any] | None = None) -> Batch:
+        """One task per genome (Dask runs earlier submissions first); ``conditions`` go with each."""
+        from ppdw_evolve.evaluation.cluster import evaluate_checked
+
+        loci = genome_lists(genomes)
+        if not loci:
+            return Batch(genomes, conditions=conditions)
+        n, tag = len(loci), uuid.uuid4().hex
+        conds = [None if conditions is None else list(conditions)] * n
+        futures = self._client.map(
+            evaluate_checked, [self.eval_fn] * n, [self._fingerprint] * n, [self._config_future] * n, loci,
+            conds, key=[f"ppdw-eval-{tag}-{i}" for i in range(n)], pure=False,
+        )  # fmt: skip
+        return self._tracker.track(Batch(genomes, conditions=conditions), futures)
+
+    def wait_first(self, batches: Sequence[Batch]) -> Batch:
+        """The first batch whose genomes are all evaluated; EvaluationError on a failed genome."""
+        batch = self._tracker.wait_first(batches)
+        assert batch is not None
+        if batch.done:
+            return batch
+        if batch.failed:
+            i, bad = next((i, f) for i, f in enumerate(batch.handle) if f.done() and f.status != "finished")
+            exc = bad.exception() if bad.status == "error" else f"task {bad.status}"
+            raise EvaluationError(f"genome {i} failed: {exc!r}")
+        batch.results = check_results(list(self._client.gather(batch.handle)), len(batch.genomes))
+        return batch
+
+    def cancel(self, batches: Sequence[Batch]) -> None:
+        """Cancel the batches' tasks."""
+        futures = [f for b in batches for f in (b.handle or [])]
+        if futures and self._client is not None:
+            self._client.cancel(futures)
+
+    def close(self) -> None:
+        """Close the client and, if embedded, the cluster."""
+        if self._client is not None:
+            self._client.close()
+            self._client = None
+        if self._cluster is not None:
+            self._cluster.close()
+            self._cluster = None
