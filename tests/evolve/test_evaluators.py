@@ -16,6 +16,7 @@ from test_evaluators_fakes import (
     jittery_eval,
     no_fitness_eval,
     sleepy_eval,
+    slow_failing_eval,
 )
 
 CONFIG = FakeConfig().with_ga(population=8, generations=4)
@@ -127,6 +128,15 @@ def failing_batch() -> tuple[np.ndarray, int]:
 def test_local_failure_names_the_genome(workers):
     g, bad = failing_batch()
     with LocalEvaluator(CONFIG, failing_eval, workers=workers) as ev:
+        with pytest.raises(EvaluationError, match=f"genome {bad} failed.*simulated failure"):
+            ev.evaluate(g)
+
+
+def test_local_failure_names_the_first_failing_genome_not_the_first_to_fail():
+    """Genome 4 fails after 0.5 s, genome 5 at once on the other worker: the error names genome 4."""
+    g, bad = failing_batch()
+    g[4, 1] = 0.5
+    with LocalEvaluator(CONFIG, slow_failing_eval, workers=2) as ev:
         with pytest.raises(EvaluationError, match=f"genome {bad} failed.*simulated failure"):
             ev.evaluate(g)
 

@@ -88,6 +88,13 @@ def failing_eval(config, loci) -> dict:
     return fake_eval(config, loci)
 
 
+def slow_failing_eval(config, loci) -> dict:
+    """``failing_eval``, but a failing genome whose second locus is 0.5 fails only after 0.5 s."""
+    if loci[0] == 0.5 and loci[1] == 0.5:
+        time.sleep(0.5)
+    return failing_eval(config, loci)
+
+
 def no_fitness_eval(config, loci) -> dict:
     """A broken evaluation function: its result has no fitness."""
     return {"distance_m": 0.0}

@@ -128,10 +128,18 @@ class LocalEvaluator(Evaluator):
         assert batch is not None
         if batch.done:
             return batch
+        if batch.failed:
+            # name the lowest-numbered failing genome, whichever worker finished first: wait for the
+            # genomes before the first failure found (queued ones run; they are ahead in the pool)
+            first_bad = next(
+                (i for i, f in enumerate(batch.handle) if f.done() and not f.cancelled() and f.exception()),
+                len(batch.handle),
+            )
+            cf.wait(batch.handle[:first_bad])
         results: list[Any] = []
         for i, fut in enumerate(batch.handle):
             if batch.failed and not fut.done():
-                continue  # some genome failed: find it among the finished ones
+                continue  # after the first failure: not needed
             try:
                 results.append(fut.result())
             except cf.process.BrokenProcessPool as exc:
