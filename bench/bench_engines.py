@@ -29,10 +29,13 @@ REPO = Path(__file__).resolve().parents[1]
 PAPER_EXP2_EPISODES = 1_000_000  # 30 seeds x 200 generations x ... (issue 10: 1e6 episodes of 6 s)
 
 
-def _batch(args: tuple[dict, list[list[float]]]) -> list[str | None]:
+def _batch(args: tuple[dict, list[list[float]]]) -> tuple[list[str | None], float]:
+    """(terminations, CPU seconds this worker spent on them)."""
     config, genomes = args
+    start = time.process_time()
     parsed = config_from_dict(config)  # once per batch, as LocalEvaluator's workers hold it
-    return [evaluate_loci(parsed, loci)["terminated"] for loci in genomes]
+    ends = [evaluate_loci(parsed, loci)["terminated"] for loci in genomes]
+    return ends, time.process_time() - start
 
 
 def full_length(config: dict) -> dict:
@@ -45,13 +48,14 @@ def full_length(config: dict) -> dict:
 
 def rates(
     configs: dict[str, dict], genomes: list[list[float]], workers: int, rounds: int
-) -> dict[str, list[float]]:
+) -> tuple[dict[str, list[float]], dict[str, float]]:
     """Episodes per second of each config, ``rounds`` times, in one pool of that many processes
-    (started and warmed up with both engines first). The engines alternate, and which goes first
-    alternates by round, so a slow spell of the machine hits both alike; the per-round ratio is
-    what to read, not one long run per engine."""
+    (started and warmed up with both engines first), and the workers' CPU ms per episode over all
+    rounds. The engines alternate, and which goes first alternates by round, so a slow spell of the
+    machine hits both alike; the per-round ratio is what to read, not one long run per engine."""
     parts = [genomes[i::workers] for i in range(workers)]
     out: dict[str, list[float]] = {e: [] for e in configs}
+    cpu = dict.fromkeys(configs, 0.0)
     with ProcessPoolExecutor(workers) as pool:
         for c in configs.values():  # warm up (imports, first world, model templates)
             list(pool.map(_batch, [(c, p[:2]) for p in parts]))
@@ -59,24 +63,28 @@ def rates(
             order = list(configs) if r % 2 == 0 else list(reversed(configs))
             for e in order:
                 start = time.perf_counter()
-                list(pool.map(_batch, [(configs[e], p) for p in parts]))
+                done = list(pool.map(_batch, [(configs[e], p) for p in parts]))
                 out[e].append(len(genomes) / (time.perf_counter() - start))
-    return out
+                cpu[e] += sum(t for _, t in done)
+    return out, {e: 1e3 * t / (rounds * len(genomes)) for e, t in cpu.items()}
 
 
 def table(configs: dict[str, dict], genomes: list[list[float]], rounds: int, goal: str) -> dict[int, dict]:
-    """Print workers, median episodes/s per engine and the median per-round ratio (with its range)."""
+    """Print workers, median episodes/s per engine, the median per-round ratio (with its range) and
+    the ratio of the workers' CPU time per episode."""
     print(
-        f"{'workers':>7} {'pybullet ep/s':>14} {'mujoco ep/s':>12} {'ratio (median, min-max of ' + str(rounds) + ' rounds)':>40}"
+        f"{'workers':>7} {'pybullet ep/s':>14} {'mujoco ep/s':>12} "
+        f"{'ratio (median, min-max of ' + str(rounds) + ' rounds)':>40}  CPU ms/episode (pybullet / mujoco)"
     )
     medians = {}
     for workers in (1, 2):
-        r = rates(configs, genomes, workers, rounds)
+        r, cpu = rates(configs, genomes, workers, rounds)
         ratios = [m / p for m, p in zip(r["mujoco"], r["pybullet"], strict=True)]
         medians[workers] = {e: float(np.median(v)) for e, v in r.items()}
         print(
             f"{workers:7d} {medians[workers]['pybullet']:14.2f} {medians[workers]['mujoco']:12.2f} "
-            f"{np.median(ratios):10.2f}x ({min(ratios):.2f}-{max(ratios):.2f}){goal}"
+            f"{np.median(ratios):10.2f}x ({min(ratios):.2f}-{max(ratios):.2f}){goal}  "
+            f"{cpu['pybullet']:.1f} / {cpu['mujoco']:.1f} = {cpu['pybullet'] / cpu['mujoco']:.2f}x"
         )
     return medians
 
@@ -95,20 +103,12 @@ def main() -> None:
         d = base.to_dict()
         d["physics"]["engine"] = engine
         configs[engine] = config_from_dict(d).to_dict()
-    ends, cpu = {}, {}
-    for e in configs:
-        _batch((configs[e], genomes[:2]))  # first-use imports and templates
-        start = time.process_time()
-        ends[e] = _batch((configs[e], genomes))
-        cpu[e] = (time.process_time() - start) / len(genomes) * 1e3
-    # CPU time per episode in this process: the ratio a loaded machine distorts least
-    print(
-        f"{base.name}: CPU per episode (1 process): pybullet {cpu['pybullet']:.1f} ms, mujoco {cpu['mujoco']:.1f} ms, "
-        f"ratio {cpu['pybullet'] / cpu['mujoco']:.2f}x"
-    )
-    for e, t in ends.items():
-        completed = sum(x is None for x in t)
-        print(f"{e}: {completed}/{len(t)} random genomes complete the {base.duration_s:g} s episode")
+    for e, c in configs.items():
+        ends, _ = _batch((c, genomes))
+        completed = sum(x is None for x in ends)
+        print(
+            f"{base.name}, {e}: {completed}/{len(ends)} random genomes complete the {base.duration_s:g} s episode"
+        )
     rate = table(configs, genomes, args.rounds, " (goal >= 4x)")
     for e in configs:
         hours = PAPER_EXP2_EPISODES / rate[2][e] / 3600.0

@@ -136,7 +136,7 @@ def to_mjcf(spec: WalkerSpec, physics: PhysicsConfig, model_name: str | None = N
         f"<mujoco model={quoteattr(name)}>",
         '  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>',
         f'  <option timestep="{_f(physics.timestep_s)}" gravity="0 0 {_f(-physics.gravity_m_s2)}" '
-        'integrator="implicitfast" cone="pyramidal"><flag autoreset="disable"/></option>',
+        'integrator="implicitfast" cone="pyramidal"><flag autoreset="disable" island="disable"/></option>',
         f'  <default><geom contype="1" conaffinity="0" condim="3" friction="{mu} 0 0"/></default>',
         "  <worldbody>",
         f'    <geom name="{GROUND}" type="plane" size="0 0 1" quat="{_vec(slope)}" contype="0" conaffinity="1"/>',
