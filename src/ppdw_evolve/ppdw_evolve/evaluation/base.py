@@ -64,6 +64,12 @@ def check_results(results: Sequence[Any], n: int) -> list[dict]:
     return list(results)
 
 
+def check_workers(workers: Any) -> None:
+    """ValueError unless ``workers`` is an integer >= 1 (an evaluator's worker count)."""
+    if int(workers) != workers or workers < 1:
+        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+
+
 class Evaluator(ABC):
     """Evaluates genomes; ``evaluate`` returns one result dict per genome in input order.
 

@@ -19,6 +19,7 @@ from ppdw_evolve.evaluation.base import (
     EvaluationError,
     Evaluator,
     check_results,
+    check_workers,
     default_eval_fn,
     genome_lists,
 )
@@ -55,8 +56,7 @@ class DaskEvaluator(Evaluator):
 
         from ppdw_evolve.evaluation import cluster as clusters
 
-        if int(workers) != workers or workers < 1:
-            raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+        check_workers(workers)
         self.config = config
         self.eval_fn = eval_fn or default_eval_fn()
         self.workers_timeout_s = float(workers_timeout_s)

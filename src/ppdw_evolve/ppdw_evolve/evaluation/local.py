@@ -21,6 +21,7 @@ from ppdw_evolve.evaluation.base import (
     EvaluationError,
     Evaluator,
     check_results,
+    check_workers,
     default_eval_fn,
     genome_lists,
     robust_task,
@@ -46,6 +47,11 @@ def _worker_pid(delay_s: float) -> int:
     return os.getpid()
 
 
+def _failed(future: cf.Future) -> bool:
+    """A finished future holds an error (not a result, not a cancellation)."""
+    return not future.cancelled() and future.exception() is not None
+
+
 class LocalEvaluator(Evaluator):
     """A pool of ``workers`` processes (``spawn`` start method by default); in-process if workers=1."""
 
@@ -59,15 +65,14 @@ class LocalEvaluator(Evaluator):
         start_method: str = "spawn",
     ) -> None:
         """Evaluate with ``eval_fn(config, loci)``; the pool starts lazily on the first call."""
-        if int(workers) != workers or workers < 1:
-            raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+        check_workers(workers)
         self.config = config
         self.eval_fn = eval_fn or default_eval_fn()
         self.workers = int(workers)
         self._in_process = self.workers == 1 and in_process_single
         self._start_method = start_method
         self._pool: cf.ProcessPoolExecutor | None = None
-        self._tracker = FutureTracker(lambda f: not f.cancelled() and f.exception() is not None)
+        self._tracker = FutureTracker(_failed)
 
     def _get_pool(self) -> cf.ProcessPoolExecutor:
         if self._pool is None:
@@ -132,8 +137,7 @@ class LocalEvaluator(Evaluator):
             # name the lowest-numbered failing genome, whichever worker finished first: wait for the
             # genomes before the first failure found (queued ones run; they are ahead in the pool)
             first_bad = next(
-                (i for i, f in enumerate(batch.handle) if f.done() and not f.cancelled() and f.exception()),
-                len(batch.handle),
+                (i for i, f in enumerate(batch.handle) if f.done() and _failed(f)), len(batch.handle)
             )
             cf.wait(batch.handle[:first_bad])
         results: list[Any] = []
