@@ -158,9 +158,7 @@ class Episode:
                 )
                 apply_compliant(c, body, comp_idx, torques, targets, limits)
             if servo is not None:
-                # the servo holds the last pulse's target; a command latency delays it by lag steps
-                t_cmd = servo.command_time_s((k - lag) * dt) if k > lag else None
-                targets = hold if t_cmd is None else [o.target_rad(t_cmd) for o in oscillators]
+                targets = servo.step_targets_rad(oscillators, hold, k, lag)
                 speeds, caps = servo.commands(
                     targets, [q[p] for p in osc_pos], [dq[p] for p in osc_pos], servo_tau
                 )

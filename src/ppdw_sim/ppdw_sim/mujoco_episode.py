@@ -147,8 +147,7 @@ def _servo_command(world: World, config: ExperimentConfig, trace: _Trace, latenc
     first = [0.0] * len(oscillators)
 
     def command(k: int) -> None:
-        t_cmd = servo.command_time_s((k - latency_steps) * dt) if k > latency_steps else None
-        targets = hold if t_cmd is None else [o.target_rad(t_cmd) for o in oscillators]
+        targets = servo.step_targets_rad(oscillators, hold, k, latency_steps)
         last_tau = trace.tau[k - 2].tolist() if k > 1 else first
         speeds, caps = servo.commands(targets, [qpos[i] for i in qadr], [qvel[i] for i in vadr], last_tau)
         world.set_velocity_motors(speeds, caps)
@@ -170,18 +169,17 @@ def run_mujoco(
     world = World(spec, config.physics)
     dt = config.physics.timestep_s
     steps = int(round(config.duration_s / dt))
-    plan = world.servo_plan((np.arange(1, steps + 1) - latency_steps) * dt)
-    if latency_steps > 0:  # held first target: kp q*(0) / h, zero target velocity
-        held = np.array([j.controller.target_rad(0.0) for j in world.actuated]) * world.servo_kp_h
-        plan[:latency_steps] = held
     trace = _Trace(world, steps)
     rules = _Rules(world, config, trace)
     command = _servo_command(world, config, trace, latency_steps)
-    if command is None:
+    plan = None
+    if command is None:  # the oscillators' position servo: its whole plan in advance
+        plan = world.servo_plan((np.arange(1, steps + 1) - latency_steps) * dt)
+        if latency_steps > 0:  # held first target: kp q*(0) / h, zero target velocity
+            held = np.array([j.controller.target_rad(0.0) for j in world.actuated]) * world.servo_kp_h
+            plan[:latency_steps] = held
         command = (lambda k: world.set_servo(plan[k - 1])) if world.actuated else (lambda k: None)
-        fast = world.servo_kv == 1.0 and len(world.actuated) <= 4  # the plan inlined in _run_chunked
-    else:
-        fast = False
+    fast = plan is not None and world.servo_kv == 1.0 and len(world.actuated) <= 4  # inlined in _run_chunked
     kick = (-1, None) if push is None else (int(push[0]), np.asarray(push[1], dtype=float) / dt)
     idx = [world.joint_index[j.name] for j in spec.movable_joints]
     if on_frame:

@@ -28,6 +28,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ppdw_sim.config import ExperimentConfig
+from ppdw_sim.control import Oscillator
 
 
 @dataclass(frozen=True)
@@ -85,6 +86,17 @@ class ServoJoints:
         """Time of the last pulse at or before t_s: the target the servo is holding (s)."""
         period = self.limits.pulse_period_s
         return math.floor(t_s / period + 1e-9) * period
+
+    def step_targets_rad(
+        self, oscillators: Sequence[Oscillator], hold_rad: Sequence[float], step: int, latency_steps: int
+    ) -> list[float]:
+        """The targets (rad) the servos hold during step k (1-based): the oscillators' at the last
+        pulse at or before (k - latency_steps) dt; ``hold_rad`` (their t = 0 targets) until the first
+        delayed command arrives (k <= latency_steps)."""
+        if step <= latency_steps:
+            return list(hold_rad)
+        t_cmd = self.command_time_s((step - latency_steps) * self.dt_s)
+        return [o.target_rad(t_cmd) for o in oscillators]
 
     def commands(
         self, target_rad: Sequence[float], angle_rad: Sequence[float], velocity_rad_s: Sequence[float],
