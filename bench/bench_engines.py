@@ -21,9 +21,9 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
-from ppdw_sim.config import config_from_dict, load_config
+from ppdw_sim.description.genome import random_loci
 from ppdw_sim.evaluate import evaluate_loci
-from ppdw_sim.genome import random_loci
+from ppdw_sim.experiment.config import config_from_dict, load_config
 
 REPO = Path(__file__).resolve().parents[1]
 PAPER_EXP2_EPISODES = 1_000_000  # 30 seeds x 200 generations x ... (issue 10: 1e6 episodes of 6 s)

@@ -27,10 +27,10 @@ import numpy as np
 from ppdw_evolve.evaluation.backends import LocalEvaluator
 from ppdw_evolve.evolution.run import run_evolution
 from ppdw_evolve.store.results import ResultsStore
-from ppdw_sim.config import config_from_dict, load_config
+from ppdw_sim.description.genome import random_loci
 from ppdw_sim.evaluate import evaluate_loci, evaluate_robust
-from ppdw_sim.genome import random_loci
-from ppdw_sim.perturbation import Perturbations, draw_conditions
+from ppdw_sim.experiment.config import config_from_dict, load_config
+from ppdw_sim.experiment.perturbation import Perturbations, draw_conditions
 
 REPO = Path(__file__).resolve().parents[1]
 HELD_OUT_SEED = 10_000

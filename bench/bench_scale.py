@@ -33,9 +33,9 @@ import numpy as np
 from ppdw_evolve.evaluation.backends import DaskEvaluator, LocalEvaluator
 from ppdw_evolve.evolution.run import run_evolution
 from ppdw_evolve.store.results import ResultsStore
-from ppdw_sim.config import config_from_dict, load_config
+from ppdw_sim.description.genome import genome_length, random_loci
 from ppdw_sim.evaluate import evaluate_loci
-from ppdw_sim.genome import genome_length, random_loci
+from ppdw_sim.experiment.config import config_from_dict, load_config
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))

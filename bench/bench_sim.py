@@ -16,11 +16,11 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src" / "ppdw_sim"))
 
-from ppdw_sim.config import config_from_dict, load_config  # noqa: E402
-from ppdw_sim.episode import Episode  # noqa: E402
-from ppdw_sim.families import decode  # noqa: E402
-from ppdw_sim.genome import random_loci  # noqa: E402
-from ppdw_sim.physics import World  # noqa: E402
+from ppdw_sim.description.families import decode  # noqa: E402
+from ppdw_sim.description.genome import random_loci  # noqa: E402
+from ppdw_sim.engines.pybullet.world import World  # noqa: E402
+from ppdw_sim.experiment.config import config_from_dict, load_config  # noqa: E402
+from ppdw_sim.simulation import Episode  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 N_GENOMES = 8

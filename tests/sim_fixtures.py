@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ppdw_sim import genome as G
+from ppdw_sim.description import genome as G
 
 # Every result key of `evaluate --json` / the sim node's ~/result (issue 2's list), written out here
 # as the spec rather than derived from the code under test.

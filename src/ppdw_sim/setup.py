@@ -14,13 +14,13 @@ setup(
     zip_safe=True,
     maintainer="ppdw developers",
     maintainer_email="dev@ppdw.example.org",
-    description="Pseudo passive dynamic walkers in PyBullet: genome decoding, bodies, URDF, episodes, and the sim node.",
+    description="Pseudo passive dynamic walkers in PyBullet or MuJoCo: genome decoding, bodies, URDF, the episode loop, the engines, and the sim node.",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-            "sim = ppdw_sim.sim_node:main",
-            "evaluate = ppdw_sim.evaluate_cli:main",
-            "joint_response = ppdw_sim.joint_response_cli:main",
+            "sim = ppdw_sim.nodes.sim:main",
+            "evaluate = ppdw_sim.nodes.evaluate:main",
+            "joint_response = ppdw_sim.nodes.joint_response:main",
         ],
     },
 )

@@ -332,7 +332,7 @@ def test_mujoco_engine_on_every_backend_with_its_walk_replays_in_the_log(tmp_pat
     assert not wait_no_sims()
     from ppdw_evolve.mcap.reader import iter_decoded
     from ppdw_evolve.mcap.run_recorder import walk_frames
-    from ppdw_sim.config import config_from_dict
+    from ppdw_sim.experiment.config import config_from_dict
 
     with ResultsStore.open_readonly(tmp_path / "ros" / "run.sqlite") as store:
         config = config_from_dict(store.config_dict())

@@ -172,7 +172,7 @@ def test_live_view_thread_never_waits_for_a_stuck_client():
     still gets the newest ones."""
     from ppdw_evolve.evolution.run import GenerationRecord
     from ppdw_evolve.live.view import LiveView
-    from ppdw_sim.config import load_config
+    from ppdw_sim.experiment.config import load_config
 
     config = load_config(REPO / "configs" / "demo.yaml").with_overrides(duration_s=0.5)
     rng = np.random.default_rng(1)

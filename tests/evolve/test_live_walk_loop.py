@@ -11,7 +11,7 @@ sys.path.insert(0, str(REPO / "src" / "ppdw_evolve"))
 
 from ppdw_evolve.live.walk_loop import WalkLoop  # noqa: E402
 from ppdw_evolve.mcap.run_recorder import walk_frames  # noqa: E402
-from ppdw_sim.config import load_config  # noqa: E402
+from ppdw_sim.experiment.config import load_config  # noqa: E402
 
 S = 1_000_000_000
 START = 1_800_000_000 * S

@@ -12,7 +12,7 @@ from ppdw_evolve.evolution.job import EvolveJob, JobSettings
 from ppdw_evolve.nodes import report as report_cli
 from ppdw_evolve.report.data import compliant_sets, load_run
 from ppdw_evolve.store.results import ResultsStore
-from ppdw_sim.families import decode
+from ppdw_sim.description.families import decode
 
 REPO = Path(__file__).resolve().parents[2]
 FIGURES = ("fig4_fitness.png", "fig6_angles.png", "fig7_spectra.png", "fig12_energy_distance.png",

@@ -10,7 +10,7 @@ from ppdw_evolve.report import paper
 from ppdw_evolve.report.data import classify_compliance, energy_episode_kj, paper_types, table8_counts
 from ppdw_evolve.report.markdown import table, to_html
 from ppdw_evolve.report.sim import dominant_frequency_hz, spectrum
-from ppdw_sim.genome import Gene
+from ppdw_sim.description.genome import Gene
 
 
 @pytest.mark.parametrize(
@@ -102,8 +102,8 @@ def test_exploit_flag_and_ranking():
     """A walker faster than EXPLOIT_SPEED_M_S is ranked after plausible ones and not counted in Table 10."""
     from ppdw_evolve.report.data import EXPLOIT_SPEED_M_S, Walker, best_overall, ranked, table_walkers
     from ppdw_evolve.report.exp2 import fig12_points, table10
-    from ppdw_sim.families import decode
-    from ppdw_sim.genome import genome_length
+    from ppdw_sim.description.families import decode
+    from ppdw_sim.description.genome import genome_length
 
     loci = [0.0] * genome_length("biped_single_actuator")  # actuated_set choice 2 -> knee
     spec = decode("biped_single_actuator", loci)
@@ -152,10 +152,10 @@ def test_report_sections_share_one_re_simulation_of_a_walker(monkeypatch):
     from pathlib import Path
 
     from ppdw_evolve.report import sim
-    from ppdw_sim.config import load_config
-    from ppdw_sim.episode import Episode
-    from ppdw_sim.families import decode_for
-    from ppdw_sim.genome import random_loci
+    from ppdw_sim.description.families import decode_for
+    from ppdw_sim.description.genome import random_loci
+    from ppdw_sim.experiment.config import load_config
+    from ppdw_sim.simulation import Episode
 
     repo = Path(__file__).resolve().parents[2]
     config = load_config(repo / "configs" / "exp1_biped.yaml").with_overrides(duration_s=0.5)

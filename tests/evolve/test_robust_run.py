@@ -18,9 +18,9 @@ from conftest import REPO, executable
 from ppdw_evolve.evaluation.backends import DaskEvaluator, LocalEvaluator
 from ppdw_evolve.evolution.run import run_evolution
 from ppdw_evolve.store.results import ResultsStore, StoreError
-from ppdw_sim.config import config_from_dict, load_config
 from ppdw_sim.evaluate import evaluate_loci
-from ppdw_sim.perturbation import draw_conditions
+from ppdw_sim.experiment.config import config_from_dict, load_config
+from ppdw_sim.experiment.perturbation import draw_conditions
 
 SEEDS = [0, 1]
 ROBUST_KEYS = {"nominal_fitness", "worst_case_fitness", "mean_fitness", "conditions"}

@@ -11,9 +11,9 @@ from ppdw_evolve.evolution.job import EvolveJob, JobSettings
 from ppdw_evolve.nodes import robustness as robustness_cli
 from ppdw_evolve.report.robustness import VARIANT_NAMES, evaluate_variant, variant_config
 from ppdw_evolve.store.results import ResultsStore
-from ppdw_sim.config import load_config
+from ppdw_sim.description.genome import gene_table
 from ppdw_sim.evaluate import evaluate_loci
-from ppdw_sim.genome import gene_table
+from ppdw_sim.experiment.config import load_config
 
 REPO = Path(__file__).resolve().parents[2]
 

@@ -7,9 +7,9 @@ import pytest
 from ppdw_evolve.report.data import RunData, Walker
 from ppdw_evolve.report.exp2 import table10
 from ppdw_evolve.report.sensitivity import markdown_tables, random_completion, summarize, trunk_contact_share
-from ppdw_sim.config import config_from_dict
-from ppdw_sim.families import decode
-from ppdw_sim.genome import gene_table, genome_length
+from ppdw_sim.description.families import decode
+from ppdw_sim.description.genome import gene_table, genome_length
+from ppdw_sim.experiment.config import config_from_dict
 from sim_fixtures import named_loci
 
 BODY = "biped_single_actuator"

@@ -17,9 +17,9 @@ from ppdw_evolve.store.results import ResultsStore
 from ppdw_servo_bridge.demo_stream import load_params_file, stream
 from ppdw_servo_bridge.gait.playback import Playback
 from ppdw_servo_bridge.nodes.processes import default_install_dir
-from ppdw_sim.config import load_config
-from ppdw_sim.genome import genome_length
-from ppdw_sim.walker import gait_from_genome_file, load_genome_file
+from ppdw_sim.description.genome import genome_length
+from ppdw_sim.description.walker import gait_from_genome_file, load_genome_file
+from ppdw_sim.experiment.config import load_config
 
 pytestmark = pytest.mark.timeout(240, method="signal")
 
@@ -157,7 +157,7 @@ def test_export_draws_each_bottle_walkers_build_plan(exported):
 
 def test_a_quadruped_build_plan_is_drawn_too(tmp_path):
     from ppdw_evolve.report.build_plan import draw_build_plan
-    from ppdw_sim.families import decode, decode_for
+    from ppdw_sim.description.families import decode, decode_for
 
     config = load_config(REPO / "configs" / "bottle_ppdw_quadruped.yaml")
     spec = decode_for(config, [0.0] * genome_length(config.body))

@@ -129,7 +129,7 @@ def test_a_run_stored_before_the_kit_keys_still_resumes(tmp_path):
     from pathlib import Path
 
     from ppdw_evolve.store.results import ConfigMismatchError
-    from ppdw_sim.config import load_config
+    from ppdw_sim.experiment.config import load_config
 
     config = load_config(Path(__file__).resolve().parents[2] / "configs" / "demo.yaml")
     path = tmp_path / "old.sqlite"

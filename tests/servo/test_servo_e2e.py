@@ -23,7 +23,7 @@ from conftest import REPO, executable
 from diagnostic_msgs.msg import DiagnosticArray
 from ppdw_servo_bridge.mock.device import LogEvent, read_event_log
 from ppdw_servo_bridge.nodes.processes import Proc, child_env, ros_args, start_mock
-from ppdw_sim.control import Gait, Oscillator
+from ppdw_sim.description.control import Gait, Oscillator
 from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.msg import ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
@@ -452,9 +452,9 @@ def test_demo_stream_over_ssc32_with_the_shipped_params_file(tmp_path):
 
 
 def test_genome_file_streams_through_the_shipped_maestro_config(rigs, tmp_path):
-    """Last: needs ppdw_sim.walker.gait_from_genome_file (the lead's genome-file reader)."""
-    from ppdw_sim.genome import genome_length
-    from ppdw_sim.walker import gait_from_genome_file
+    """Last: needs ppdw_sim.description.walker.gait_from_genome_file (the lead's genome-file reader)."""
+    from ppdw_sim.description.genome import genome_length
+    from ppdw_sim.description.walker import gait_from_genome_file
 
     genome = tmp_path / "best_seed0.json"
     genome.write_text(

@@ -1,4 +1,4 @@
-"""Gait files and playback: trajectories come from ppdw_sim.control.Gait, mapped and ramped."""
+"""Gait files and playback: trajectories come from ppdw_sim.description.control.Gait, mapped and ramped."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import math
 import pytest
 from ppdw_servo_bridge.gait.playback import Playback
 from ppdw_servo_bridge.gait.source import gait_from_dict, load_gait
-from ppdw_sim.control import Gait, Oscillator
+from ppdw_sim.description.control import Gait, Oscillator
 
 pytestmark = pytest.mark.timeout(30)
 

@@ -13,11 +13,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from ppdw_sim.config import ConfigError, config_from_dict, load_config
-from ppdw_sim.control import Oscillator
-from ppdw_sim.families import decode, decode_for
-
-from ppdw_sim import genome as G
+from ppdw_sim.description import genome as G
+from ppdw_sim.description.control import Oscillator
+from ppdw_sim.description.families import decode, decode_for
+from ppdw_sim.experiment.config import ConfigError, config_from_dict, load_config
 
 pytestmark = pytest.mark.timeout(120)
 

@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 import pytest
-from ppdw_sim.control import Compliance
-from ppdw_sim.joint_model import STIFF_OMEGA_DT, CompliantJoints, regime
+from ppdw_sim.actuation.joint_model import STIFF_OMEGA_DT, CompliantJoints, regime
+from ppdw_sim.description.control import Compliance
 from ppdw_sim.joint_response import simulate_joint
 
 H = 0.01

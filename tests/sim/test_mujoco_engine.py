@@ -11,15 +11,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from ppdw_sim.body import JointSpec, LinkSpec, WalkerSpec
-from ppdw_sim.config import ConfigError, config_from_dict, load_config
-from ppdw_sim.control import Compliance
-from ppdw_sim.episode import Episode
+from ppdw_sim.description import genome as G
+from ppdw_sim.description.body import JointSpec, LinkSpec, WalkerSpec
+from ppdw_sim.description.control import Compliance
+from ppdw_sim.description.families import decode, decode_for
 from ppdw_sim.evaluate import evaluate_loci
-from ppdw_sim.families import decode, decode_for
+from ppdw_sim.experiment.config import ConfigError, config_from_dict, load_config
+from ppdw_sim.simulation import Episode
 from sim_fixtures import BODY_CONFIGS, PPDW_QUAD_WALKER, RESULT_KEYS
-
-from ppdw_sim import genome as G
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -118,7 +117,7 @@ def test_chunked_and_stepwise_runs_and_any_order_give_identical_results():
 
 def test_the_servo_model_and_a_push_give_identical_chunked_and_stepwise_results():
     """The RC servo model's per-step commands and a push's step run the same in both loops."""
-    from ppdw_sim.perturbation import Condition
+    from ppdw_sim.experiment.perturbation import Condition
 
     config = cfg("bottle_ppdw")
     loci = G.random_loci(config.body, np.random.default_rng(5)).tolist()
@@ -171,8 +170,8 @@ def test_the_cached_template_compiles_the_same_model_as_the_mjcf_text():
     """mujoco_model.build_model (a cached MjSpec per walker structure, numbers overwritten) gives a
     model equal, array by array, to compiling mjcf.to_mjcf's text; in any order of walkers."""
     import mujoco
-    from ppdw_sim.mjcf import to_mjcf
-    from ppdw_sim.mujoco_model import build_model
+    from ppdw_sim.engines.mujoco.mjcf import to_mjcf
+    from ppdw_sim.engines.mujoco.model import build_model
 
     config = cfg("exp2_single_actuator")
     rng = np.random.default_rng(4)
@@ -193,7 +192,7 @@ def test_the_cached_template_compiles_the_same_model_as_the_mjcf_text():
 def test_mujoco_poses_replayed_in_pybullet_put_every_link_where_mujoco_had_it(body):
     """The render path for MuJoCo walks: posing a pybullet world with MuJoCo's root frame and joint
     angles reproduces every link frame MuJoCo computed (same kinematic tree, same zero pose)."""
-    from ppdw_sim.physics import World as PybulletWorld
+    from ppdw_sim.engines.pybullet.world import World as PybulletWorld
 
     d = cfg(CONFIGS[body]).with_overrides(duration_s=0.6).to_dict()
     d["termination"].update(fall_height_ratio=1e-6, crawl_contact=False, stuck_distance_m=0.0)
@@ -225,7 +224,7 @@ def test_mujoco_warnings_go_to_logging_not_to_a_file(tmp_path, monkeypatch, capl
     import logging
 
     import mujoco
-    from ppdw_sim.mujoco_world import World
+    from ppdw_sim.engines.mujoco.world import World
 
     monkeypatch.chdir(tmp_path)
     config = cfg("ppdw_biped")
@@ -233,7 +232,7 @@ def test_mujoco_warnings_go_to_logging_not_to_a_file(tmp_path, monkeypatch, capl
     world = World(spec, config.physics)
     try:
         world.data.qvel[:] = np.nan
-        with caplog.at_level(logging.WARNING, logger="ppdw_sim.mujoco_world"):
+        with caplog.at_level(logging.WARNING, logger="ppdw_sim.engines.mujoco.world"):
             mujoco.mj_step(world.model, world.data)
     finally:
         world.close()

@@ -8,12 +8,12 @@ import numpy as np
 import pybullet as pb
 import pytest
 from conftest import REPO
-from ppdw_sim.config import ConfigError, config_from_dict, load_config
-from ppdw_sim.episode import Episode
+from ppdw_sim.description.families import decode
+from ppdw_sim.engines.pybullet.world import World
 from ppdw_sim.evaluate import evaluate_loci, evaluate_robust
-from ppdw_sim.families import decode
-from ppdw_sim.perturbation import Condition, Perturbations, draw_conditions, parse_perturbations
-from ppdw_sim.physics import World
+from ppdw_sim.experiment.config import ConfigError, config_from_dict, load_config
+from ppdw_sim.experiment.perturbation import Condition, Perturbations, draw_conditions, parse_perturbations
+from ppdw_sim.simulation import Episode
 from sim_fixtures import PPDW_BIPED_WALKER, RESULT_KEYS
 
 ROBUST = REPO / "configs" / "ppdw_biped_robust.yaml"
@@ -292,16 +292,16 @@ def test_mujoco_applies_latency_slope_mass_torque_and_push():
 
 
 def test_mujoco_latency_shifts_the_servo_plan_by_the_configured_steps(monkeypatch):
-    from ppdw_sim import mujoco_episode
+    from ppdw_sim.engines.mujoco.session import MujocoSession
 
     plans = []
-    real = mujoco_episode._run_chunked
+    real = MujocoSession._set_commands
 
-    def spy(world, trace, rules, plan, *rest):
-        plans.append((plan.copy(), world.servo_kp_h))
-        return real(world, trace, rules, plan, *rest)
+    def spy(self):
+        real(self)
+        plans.append((self.servo_plan.copy(), self.world.servo_kp_h))
 
-    monkeypatch.setattr(mujoco_episode, "_run_chunked", spy)
+    monkeypatch.setattr(MujocoSession, "_set_commands", spy)
     cfg = config_from_dict(with_physics(base(duration_s=1.0), engine="mujoco"))
     evaluate_loci(cfg, PPDW_BIPED_WALKER)
     evaluate_loci(cfg, PPDW_BIPED_WALKER, Condition(latency_s=0.03))

@@ -20,15 +20,14 @@ import numpy as np
 import pybullet as pb
 import pytest
 import yaml
-from ppdw_sim.config import config_from_dict, load_config
-from ppdw_sim.episode import Episode
-from ppdw_sim.families import decode_for
-from ppdw_sim.mjcf import ROTOR, SERVO, servo_rotor_xml, servo_tendon_xml
-from ppdw_sim.mujoco_world import apply_velocity_motors
-from ppdw_sim.physics import configure_engine, load_urdf_text
-from ppdw_sim.servo_model import ServoJoints, ServoLimits
-
-from ppdw_sim import genome as G
+from ppdw_sim.actuation.servo_model import ServoJoints, ServoLimits
+from ppdw_sim.description import genome as G
+from ppdw_sim.description.families import decode_for
+from ppdw_sim.engines.mujoco.mjcf import ROTOR, SERVO, servo_rotor_xml, servo_tendon_xml
+from ppdw_sim.engines.mujoco.world import apply_velocity_motors
+from ppdw_sim.engines.pybullet.world import configure_engine, load_urdf_text
+from ppdw_sim.experiment.config import config_from_dict, load_config
+from ppdw_sim.simulation import Episode
 
 pytestmark = pytest.mark.timeout(300)
 

@@ -13,17 +13,16 @@ from pathlib import Path
 import numpy as np
 import pybullet as pb
 import pytest
-from ppdw_sim.body import JointSpec, LinkSpec, WalkerSpec
-from ppdw_sim.config import PhysicsConfig, config_from_dict, load_config
-from ppdw_sim.control import Compliance
-from ppdw_sim.episode import Episode
-from ppdw_sim.families import decode
-from ppdw_sim.physics import World
-from ppdw_sim.urdf import to_urdf
+from ppdw_sim.description import genome as G
+from ppdw_sim.description.body import JointSpec, LinkSpec, WalkerSpec
+from ppdw_sim.description.control import Compliance
+from ppdw_sim.description.families import decode
+from ppdw_sim.description.urdf import to_urdf
+from ppdw_sim.engines.pybullet.world import World
+from ppdw_sim.experiment.config import PhysicsConfig, config_from_dict, load_config
+from ppdw_sim.simulation import Episode
 from sim_fixtures import BODY_CONFIGS as CONFIGS
 from sim_fixtures import named_loci
-
-from ppdw_sim import genome as G
 
 pytestmark = pytest.mark.timeout(120)
 

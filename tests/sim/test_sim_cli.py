@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 from conftest import REPO, executable
-from ppdw_sim.config import load_config
+from ppdw_sim.description.genome import genome_length
 from ppdw_sim.evaluate import evaluate_loci
-from ppdw_sim.genome import genome_length
+from ppdw_sim.experiment.config import load_config
 from sim_fixtures import ACTIVE_GENOME, PPDW_BIPED_WALKER, PPDW_QUAD_WALKER, RESULT_KEYS
 
 pytestmark = pytest.mark.timeout(120)
@@ -175,7 +175,7 @@ def test_bit_identical_across_processes_and_in_process(tmp_path):
 
 
 def test_condition_reruns_one_perturbed_world_and_bad_ones_are_refused():
-    from ppdw_sim.perturbation import Condition
+    from ppdw_sim.experiment.perturbation import Condition
 
     cfg = str(REPO / "configs" / "ppdw_biped.yaml")
     cond = {"mass_scale": 1.1, "latency_s": 0.03, "slope_deg": 1.5}

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 import yaml
-from ppdw_sim.config import BODIES, ConfigError, config_from_dict, load_config
-from ppdw_sim.genome import GENE_TABLES
+from ppdw_sim.description.genome import GENE_TABLES
+from ppdw_sim.experiment.config import BODIES, ConfigError, config_from_dict, load_config
 
 pytestmark = pytest.mark.timeout(120)
 

@@ -10,13 +10,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from ppdw_sim.config import BOTTLE_BODIES, load_config
-from ppdw_sim.control import Compliance, Oscillator
-from ppdw_sim.families import decode as decode_family
-from ppdw_sim.families import decode_for
+from ppdw_sim.description import genome as G
+from ppdw_sim.description.control import Compliance, Oscillator
+from ppdw_sim.description.families import decode as decode_family
+from ppdw_sim.description.families import decode_for
+from ppdw_sim.experiment.config import BOTTLE_BODIES, load_config
 from sim_fixtures import named_loci
-
-from ppdw_sim import genome as G
 
 pytestmark = pytest.mark.timeout(120)
 

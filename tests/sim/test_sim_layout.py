@@ -111,3 +111,50 @@ def test_ament_index_finds_every_package_with_the_install_sourced():
         prefix, share = rows[pkg]
         assert Path(prefix).resolve() == (INSTALL / pkg).resolve()
         assert Path(share).resolve() == (INSTALL / pkg / "share" / pkg).resolve()
+
+
+SIM = REPO / "src" / "ppdw_sim" / "ppdw_sim"
+ENGINE_LIBRARIES = {"pybullet", "pybullet_data", "pybullet_utils", "mujoco"}
+
+
+def _imported_roots(path: Path) -> set[str]:
+    import ast
+
+    roots = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            roots.update(a.name.split(".")[0] for a in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            roots.add(node.module.split(".")[0])
+    return roots
+
+
+def test_only_the_engine_folders_import_a_physics_engine():
+    offenders = []
+    for pkg in PACKAGES:
+        for path in sorted((REPO / "src" / pkg / pkg).rglob("*.py")):
+            inside = SIM / "engines" in path.parents and path.parent != SIM / "engines"
+            if not inside and _imported_roots(path) & ENGINE_LIBRARIES:
+                offenders.append(str(path.relative_to(REPO)))
+    assert not offenders, f"import pybullet/mujoco outside ppdw_sim/engines/<engine>/: {offenders}"
+
+
+def test_ppdw_sim_is_grouped_by_concern():
+    top = sorted(p.name for p in SIM.glob("*.py"))
+    subpackages = sorted(p.name for p in SIM.iterdir() if (p / "__init__.py").is_file())
+    assert len(top) <= 10, top
+    assert len(subpackages) >= 3, subpackages
+    for pkg_dir in [SIM, *(p.parent for p in SIM.rglob("__init__.py"))]:
+        text = (pkg_dir / "__init__.py").read_text().strip()
+        assert text.startswith('"""'), f"{pkg_dir.relative_to(REPO)}/__init__.py says what it holds"
+
+
+def test_every_registered_engine_is_one_folder_with_its_engine_object():
+    import importlib
+
+    from ppdw_sim.engines import REGISTRY
+
+    for name, module in REGISTRY.items():
+        assert module == f"ppdw_sim.engines.{name}"
+        assert (SIM / "engines" / name / "__init__.py").is_file()
+        assert importlib.import_module(module).ENGINE.name == name

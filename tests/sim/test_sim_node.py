@@ -19,8 +19,8 @@ from pathlib import Path
 import pytest
 import rclpy
 from conftest import REPO, executable
-from ppdw_sim.families import decode
-from ppdw_sim.urdf import to_urdf
+from ppdw_sim.description.families import decode
+from ppdw_sim.description.urdf import to_urdf
 from rcl_interfaces.srv import SetParameters
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
@@ -389,9 +389,9 @@ def test_a_mujoco_config_gives_the_result_evaluate_gives(graph):
 def test_conditions_are_validated_and_give_the_robust_result(graph):
     """`conditions` (robust fitness): bad JSON or keys are refused with the reason; a valid list
     makes the node return evaluate_robust's result plus the `condition_set` it ran."""
-    from ppdw_sim.config import load_config
     from ppdw_sim.evaluate import evaluate_robust
-    from ppdw_sim.perturbation import Condition
+    from ppdw_sim.experiment.config import load_config
+    from ppdw_sim.experiment.perturbation import Condition
 
     ns = ns_of(graph, 1)
     s = Parameter.Type.STRING
@@ -420,9 +420,9 @@ def test_a_queued_genome_keeps_the_conditions_it_was_sent_with(graph):
     """`queue` + `conditions`: while an episode runs, `conditions` is accepted and the genome sent
     next is queued with it; changing `conditions` again before that genome runs changes neither the
     running nor the queued one (the evolve node's batches of several seeds share the nodes)."""
-    from ppdw_sim.config import load_config
     from ppdw_sim.evaluate import evaluate_robust
-    from ppdw_sim.perturbation import Condition
+    from ppdw_sim.experiment.config import load_config
+    from ppdw_sim.experiment.perturbation import Condition
 
     ns, s, b = ns_of(graph, 0), Parameter.Type.STRING, Parameter.Type.BOOL
     conditions = [Condition(mass_scale=1.1, torque_scale=0.8)]

@@ -2,7 +2,7 @@
 
 Subpackages, in the order data flows (gait -> bridge -> protocol -> device):
 
-* ``gait``: the gait a player streams (gait files -> ``ppdw_sim.control.Gait``, sampling).
+* ``gait``: the gait a player streams (gait files -> ``ppdw_sim.description.control.Gait``, sampling).
 * ``bridge``: the bridge core without ROS (calibration, the one clamp, drivers, transport, config).
 * ``protocols``: pure codecs of the controllers' serial protocols (Maestro, SSC-32).
 * ``mock``: mock servo controllers on a pseudo-terminal, to run without hardware.

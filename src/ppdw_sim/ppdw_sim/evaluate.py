@@ -16,10 +16,10 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from ppdw_sim.config import ExperimentConfig, config_from_dict
-from ppdw_sim.episode import Episode
-from ppdw_sim.families import decode_for
-from ppdw_sim.perturbation import Condition, aggregate
+from ppdw_sim.description.families import decode_for
+from ppdw_sim.experiment.config import ExperimentConfig, config_from_dict
+from ppdw_sim.experiment.perturbation import Condition, aggregate
+from ppdw_sim.simulation import Episode
 
 CONDITION_KEYS = ("fitness", "distance_m", "terminated", "sim_time_s")
 """Result keys kept per condition in a robust result."""

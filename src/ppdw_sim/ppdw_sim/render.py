@@ -1,8 +1,8 @@
-"""Offscreen pictures of a walk (pybullet TinyRenderer): an animated GIF and a filmstrip PNG.
+"""Offscreen pictures of a walk: an animated GIF and a filmstrip PNG, in any engine.
 
-With ``physics.engine: mujoco`` the walk is simulated in MuJoCo and its poses (root link frame and
-joint angles per frame) are replayed through the same renderer: a pybullet world of the same walker
-and ground is posed at each frame (no dynamics), so both engines' walks look alike on screen.
+The walk is simulated in its configured engine; its poses (root link frame and joint angles per
+frame) are drawn by the first registered engine that draws pictures (pybullet's TinyRenderer), so
+every engine's walks look alike on screen.
 """
 
 from __future__ import annotations
@@ -12,13 +12,12 @@ from pathlib import Path
 import imageio.v2 as imageio
 import numpy as np
 
-from ppdw_sim.body import WalkerSpec
-from ppdw_sim.config import ExperimentConfig, PhysicsConfig
-from ppdw_sim.episode import Episode, EpisodeResult
-from ppdw_sim.physics import World
-
-Pose = tuple[tuple[float, ...], tuple[float, ...]]
-CAMERA_DISTANCE_M = 2.0
+from ppdw_sim.description.body import WalkerSpec
+from ppdw_sim.engines import picture_engine
+from ppdw_sim.engines.base import Pose
+from ppdw_sim.episode.outcome import EpisodeResult
+from ppdw_sim.experiment.config import ExperimentConfig, PhysicsConfig
+from ppdw_sim.simulation import Episode
 
 
 def render_walk(
@@ -32,23 +31,15 @@ def render_walk(
 ) -> EpisodeResult:
     """Simulate with a camera following the COG; write the GIF and/or filmstrip PNG."""
     every = max(1, int(round(1.0 / (fps * config.physics.timestep_s))))
-    if config.physics.engine == "pybullet":
-        frames: list[np.ndarray] = []
+    poses: list[tuple[np.ndarray, Pose, dict[str, float]]] = []
+    names = [j.name for j in spec.movable_joints]
 
-        def grab(t_s, world, q, dq, tau) -> None:
-            frames.append(world.render(size[0], size[1], world.com(), distance_m=CAMERA_DISTANCE_M))
+    def keep(t_s, world, q, dq, tau) -> None:
+        root = world.link_frame_poses()[spec.root.name]
+        poses.append((world.com(), root, dict(zip(names, q.tolist(), strict=True))))
 
-        result = Episode(spec, config).run(on_frame=grab, frame_every=every, renderable=True)
-    else:
-        poses: list[tuple[np.ndarray, Pose, dict[str, float]]] = []
-        names = [j.name for j in spec.movable_joints]
-
-        def keep(t_s, world, q, dq, tau) -> None:
-            root = world.link_frame_poses()[spec.root.name]
-            poses.append((world.com(), root, dict(zip(names, q.tolist(), strict=True))))
-
-        result = Episode(spec, config).run(on_frame=keep, frame_every=every)
-        frames = replay_frames(spec, config.physics, poses, size)
+    result = Episode(spec, config).run(on_frame=keep, frame_every=every)
+    frames = replay_frames(spec, config.physics, poses, size)
     if gif:
         Path(gif).parent.mkdir(parents=True, exist_ok=True)
         imageio.mimsave(str(gif), frames, duration=1.0 / fps, loop=0)
@@ -65,14 +56,5 @@ def replay_frames(
     poses: list[tuple[np.ndarray, Pose, dict[str, float]]],
     size: tuple[int, int] = (320, 240),
 ) -> list[np.ndarray]:
-    """RGB images of given poses (camera target = COG (m), root link frame pose, joint angles rad),
-    drawn by posing a pybullet world of the walker: another engine's walk through this renderer."""
-    world = World(spec, physics, renderable=True)
-    try:
-        frames = []
-        for com, root, angles in poses:
-            world.set_pose(root, angles)
-            frames.append(world.render(size[0], size[1], np.asarray(com), distance_m=CAMERA_DISTANCE_M))
-        return frames
-    finally:
-        world.close()
+    """RGB images of given poses (camera target = COG (m), root link frame pose, joint angles rad)."""
+    return picture_engine().render_poses(spec, physics, poses, size)

@@ -9,7 +9,7 @@ Backends: ``local.LocalEvaluator`` (process pool), ``dask_backend.DaskEvaluator`
 tasks), ``ros.RosEvaluator`` (sim nodes in the ROS graph); ``backends.make_evaluator`` picks one.
 
 Robust fitness: ``evaluate(genomes, conditions)`` with a list of perturbed conditions
-(``ppdw_sim.perturbation.Condition``, the same for every genome of the call) evaluates each genome
+(``ppdw_sim.experiment.perturbation.Condition``, the same for every genome of the call) evaluates each genome
 nominally and under each condition (``fn(config, loci, condition=c)``) and returns
 ``ppdw_sim.evaluate.evaluate_robust``'s combined result; ``conditions=None`` is the nominal call.
 """

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from ppdw_sim.config import ConfigError, ExperimentConfig, load_config
+from ppdw_sim.experiment.config import ConfigError, ExperimentConfig, load_config
 
 from ppdw_evolve.evaluation.base import EvaluationError, Evaluator
 from ppdw_evolve.evolution.progress import format_progress

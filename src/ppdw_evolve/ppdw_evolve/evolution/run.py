@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from ppdw_sim.perturbation import generation_conditions
+from ppdw_sim.experiment.perturbation import generation_conditions
 
 from ppdw_evolve.evaluation.base import Evaluator, check_results
 from ppdw_evolve.evaluation.batch import Batch
@@ -196,11 +196,11 @@ def run_evolution(
     ``progress`` gets a :class:`GenerationProgress` per generation (default: log the formatted line).
     ``stop_flag`` (an ``Event``-like with ``is_set()`` or a callable) is checked before each
     generation is submitted; once set, generations in flight are cancelled (not committed).
-    ``n_loci`` defaults to ``ppdw_sim.genome.genome_length(config.body)``.
+    ``n_loci`` defaults to ``ppdw_sim.description.genome.genome_length(config.body)``.
     ``reuse_elite_results`` evaluates only genomes not seen in the previous generation (the kept half
     and unchanged copies reuse their results; valid because evaluation is deterministic).
     With ``config.perturbations`` every generation is evaluated under its own conditions, drawn from
-    (seed, generation) (``ppdw_sim.perturbation.generation_conditions``), so nothing is reused.
+    (seed, generation) (``ppdw_sim.experiment.perturbation.generation_conditions``), so nothing is reused.
     """
     ga_cfg = config.ga
     seeds = [int(s) for s in seeds]
@@ -209,7 +209,7 @@ def run_evolution(
     if int(concurrent_seeds) != concurrent_seeds or concurrent_seeds < 0:
         raise ValueError(f"concurrent_seeds must be an integer >= 0 (0 = all), got {concurrent_seeds!r}")
     if n_loci is None:
-        from ppdw_sim.genome import genome_length
+        from ppdw_sim.description.genome import genome_length
 
         n_loci = genome_length(config.body)
     total_gens = int(ga_cfg.generations)

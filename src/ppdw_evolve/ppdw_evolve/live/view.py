@@ -27,7 +27,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from ppdw_sim.config import ExperimentConfig
+from ppdw_sim.experiment.config import ExperimentConfig
 
 from ppdw_evolve.live.walk_loop import REPLAY_PREFIX, WalkLoop
 from ppdw_evolve.mcap.run_recorder import (

@@ -36,10 +36,10 @@ from collections import Counter
 from pathlib import Path
 
 import numpy as np
-from ppdw_sim.config import ExperimentConfig
-from ppdw_sim.episode import Episode
-from ppdw_sim.families import decode_for
-from ppdw_sim.urdf import to_urdf
+from ppdw_sim.description.families import decode_for
+from ppdw_sim.description.urdf import to_urdf
+from ppdw_sim.experiment.config import ExperimentConfig
+from ppdw_sim.simulation import Episode
 
 from ppdw_evolve.mcap.reader import RecordStream, is_finished, iter_decoded, scan
 from ppdw_evolve.mcap.recorder import Recorder

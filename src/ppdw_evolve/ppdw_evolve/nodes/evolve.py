@@ -21,7 +21,7 @@ import threading
 import rclpy
 import yaml
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
-from ppdw_sim.config import ENGINES
+from ppdw_sim.experiment.config import ENGINES
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node

@@ -15,8 +15,8 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from ppdw_sim.config import BOTTLE_BODIES
-from ppdw_sim.walker import load_genome_file
+from ppdw_sim.description.walker import load_genome_file
+from ppdw_sim.experiment.config import BOTTLE_BODIES
 
 from ppdw_evolve.report.build_plan import draw_build_plan
 from ppdw_evolve.store.export import export_best

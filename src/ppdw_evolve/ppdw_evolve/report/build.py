@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from ppdw_sim.control import Oscillator
+from ppdw_sim.description.control import Oscillator
 
 from ppdw_evolve.report import damper_check, data, exp2, paper, passive_swing, robust_fitness, trials
 from ppdw_evolve.report import figures as figs

@@ -25,8 +25,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Polygon, Wedge  # noqa: E402
-from ppdw_sim.body import WalkerSpec  # noqa: E402
-from ppdw_sim.config import BOTTLE_BODIES, ExperimentConfig  # noqa: E402
+from ppdw_sim.description.body import WalkerSpec  # noqa: E402
+from ppdw_sim.experiment.config import BOTTLE_BODIES, ExperimentConfig  # noqa: E402
 
 COLOURS = {"leg": "#9ecae1", "foot": "#bcbddc", "battery": "#fdae6b", "torso": "#c7e9c0"}
 

@@ -15,7 +15,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from ppdw_sim.control import Compliance
+from ppdw_sim.description.control import Compliance
+from ppdw_sim.engines import get_engine
 
 from ppdw_evolve.report import data
 from ppdw_evolve.report import markdown as md
@@ -71,7 +72,7 @@ def walker_shortfall(w: data.Walker, run: data.RunData) -> tuple[list[str], Shor
 def section(run: data.RunData) -> list[str]:
     """The report section (Markdown lines)."""
     head = ["## Compliant joints: do the dampers deliver c v?", ""]
-    if run.config.physics.engine != "pybullet":
+    if not get_engine(run.config.physics.engine).damper_is_capped_brake:
         return head + [
             f"Not measured in {run.config.physics.engine}: it damps joints implicitly in the full mass "
             "matrix (no force cap), and its per-step torque output is the explicit -c v.",

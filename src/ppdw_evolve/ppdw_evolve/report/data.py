@@ -1,7 +1,7 @@
 """Report data (pure, no plotting, no simulation): a run's rows, its best walkers and the paper's tables.
 
 The best walker of a seed is ``ResultsStore.best_individual`` (highest fitness over all generations).
-Its per-joint details come from re-decoding its loci with :func:`ppdw_sim.families.decode`, the one
+Its per-joint details come from re-decoding its loci with :func:`ppdw_sim.description.families.decode`, the one
 genome decoder. Joint sets are counted once per contralateral pair (both sides share one
 elasticity/viscosity or oscillator), as the paper's Tables 6-8 do.
 """
@@ -12,11 +12,11 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from ppdw_sim.body import WalkerSpec
-from ppdw_sim.config import ConfigError, ExperimentConfig, config_from_dict
-from ppdw_sim.control import Compliance
-from ppdw_sim.families import decode_for
-from ppdw_sim.genome import BIPED_SETS, QUADRUPED_SETS
+from ppdw_sim.description.body import WalkerSpec
+from ppdw_sim.description.control import Compliance
+from ppdw_sim.description.families import decode_for
+from ppdw_sim.description.genome import BIPED_SETS, QUADRUPED_SETS
+from ppdw_sim.experiment.config import ConfigError, ExperimentConfig, config_from_dict
 
 from ppdw_evolve.report import paper
 from ppdw_evolve.store.results import ResultsStore, StoreError

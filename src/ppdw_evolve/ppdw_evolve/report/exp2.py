@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from ppdw_sim.genome import SINGLE_ACTUATOR_CHOICES
+from ppdw_sim.description.genome import SINGLE_ACTUATOR_CHOICES
 
 from ppdw_evolve.report import paper
 from ppdw_evolve.report.data import Walker, energy_episode_kj, finite

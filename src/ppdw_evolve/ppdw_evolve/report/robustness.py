@@ -16,7 +16,7 @@ the termination) divided by the nominal re-evaluation's; the variant's terminati
 reported beside it. On a slope the stock fall test (COG height below 90% of its initial height)
 would fire after ~0.1 h0 / tan(2 deg) ~ 1-1.5 m of downhill walking without any fall, so slope runs
 measure the COG height above the inclined ground instead (same 90% ratio), with the stock test
-disabled; the flat variants use :class:`~ppdw_sim.episode.Episode` unchanged.
+disabled; the flat variants use :class:`~ppdw_sim.simulation.Episode` unchanged.
 """
 
 from __future__ import annotations
@@ -30,9 +30,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from ppdw_sim.config import ConfigError, ExperimentConfig, config_from_dict
-from ppdw_sim.episode import Episode
-from ppdw_sim.families import decode_for
+from ppdw_sim.description.families import decode_for
+from ppdw_sim.engines import other_engine
+from ppdw_sim.experiment.config import ConfigError, ExperimentConfig, config_from_dict
+from ppdw_sim.simulation import Episode
 
 log = logging.getLogger(__name__)
 
@@ -49,7 +50,6 @@ VARIANTS: tuple[tuple[str, str, Any], ...] = (
 )
 """(name, physics key, ("set", value) | ("scale", factor) | ("other", None)) of every perturbation."""
 OTHER_ENGINE = "other engine"
-OTHER = {"pybullet": "mujoco", "mujoco": "pybullet"}
 VARIANT_NAMES = tuple(v[0] for v in VARIANTS)
 ROBUST_MIN_KEPT = 0.5
 """A walker is called robust when no perturbation makes it fall or keeps less than this fraction."""
@@ -62,7 +62,7 @@ def variant_config(config: ExperimentConfig, name: str) -> dict:
     for vname, key, (how, value) in VARIANTS:
         if vname == name:
             if how == "other":
-                d["physics"][key] = OTHER[d["physics"][key]]
+                d["physics"][key] = other_engine(d["physics"][key])
             else:
                 d["physics"][key] = value if how == "set" else d["physics"][key] * value
             break

@@ -13,12 +13,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-import pybullet as pb
-from ppdw_sim.body import WalkerSpec
-from ppdw_sim.config import ExperimentConfig
-from ppdw_sim.episode import Episode
-from ppdw_sim.families import decode_for
-from ppdw_sim.genome import SINGLE_ACTUATOR_CHOICES, random_loci
+from ppdw_sim.description.body import WalkerSpec
+from ppdw_sim.description.families import decode_for
+from ppdw_sim.description.genome import SINGLE_ACTUATOR_CHOICES, random_loci
+from ppdw_sim.experiment.config import ExperimentConfig
+from ppdw_sim.simulation import Episode
 
 from ppdw_evolve.report import paper
 from ppdw_evolve.report.data import RunData, classify_compliance, compliant_sets, finite
@@ -61,13 +60,9 @@ def random_completion(config: ExperimentConfig, n: int, seed: int) -> RandomComp
 def trunk_contact_share(spec: WalkerSpec, config: ExperimentConfig) -> float:
     """Share of the episode's steps (re-simulated under config) in which a trunk link touches the ground."""
     touching: list[bool] = []
-    trunk: set[int] = set()
 
     def frame(_t, world, *_rest) -> None:
-        if not trunk:
-            trunk.update(world.link_index[name] for name in spec.trunk_links)
-        contacts = pb.getContactPoints(world.body, world.plane, physicsClientId=world.client)
-        touching.append(any(p[3] in trunk for p in contacts))
+        touching.append(world.trunk_touches_ground())
 
     Episode(spec, config).run(on_frame=frame)
     return sum(touching) / len(touching) if touching else 0.0

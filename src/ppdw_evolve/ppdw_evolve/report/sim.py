@@ -1,7 +1,7 @@
 """Re-simulation for the report: joint-angle trajectories (Figs. 6-7), pictures (Figs. 5/14), URDF.
 
-The walkers are rebuilt from their loci (:func:`ppdw_sim.families.decode`) and run in
-:class:`ppdw_sim.episode.Episode` with the run's own config, so the trajectories are those of the
+The walkers are rebuilt from their loci (:func:`ppdw_sim.description.families.decode`) and run in
+:class:`ppdw_sim.simulation.Episode` with the run's own config, so the trajectories are those of the
 stored evaluation (the simulation is deterministic).
 """
 
@@ -12,11 +12,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from ppdw_sim.body import WalkerSpec
-from ppdw_sim.config import ExperimentConfig
-from ppdw_sim.episode import Episode
+from ppdw_sim.description.body import WalkerSpec
+from ppdw_sim.description.urdf import to_urdf
+from ppdw_sim.experiment.config import ExperimentConfig
 from ppdw_sim.render import render_walk
-from ppdw_sim.urdf import to_urdf
+from ppdw_sim.simulation import Episode
 
 log = logging.getLogger(__name__)
 

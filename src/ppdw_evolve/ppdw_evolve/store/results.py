@@ -156,7 +156,7 @@ def _with_new_defaults(stored: dict, requested: dict) -> dict:
     ExperimentConfig since it was written, e.g. ``actuator``, ``kit``) at their defaults, so a run
     written before them still resumes; as stored where it is not an ExperimentConfig."""
     try:
-        from ppdw_sim.config import config_from_dict
+        from ppdw_sim.experiment.config import config_from_dict
 
         defaults = config_payload(config_from_dict(stored))
     except Exception:  # noqa: BLE001 - not (or no longer) an ExperimentConfig: compare as stored

@@ -20,8 +20,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import yaml
-from ppdw_sim.config import config_from_dict
-from ppdw_sim.families import decode_for
+from ppdw_sim.description.families import decode_for
+from ppdw_sim.experiment.config import config_from_dict
 
 from ppdw_evolve.store.results import StoreError
 

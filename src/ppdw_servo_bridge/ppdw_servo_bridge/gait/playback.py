@@ -2,7 +2,7 @@
 
 Samples lie on an exact grid, t_k = k / rate_hz: a late timer tick takes the sample its elapsed time
 rounds to (skipping missed ones), so timing jitter never shifts the trajectory in time. Targets come
-only from :meth:`ppdw_sim.control.Gait.targets_rad`.
+only from :meth:`ppdw_sim.description.control.Gait.targets_rad`.
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-from ppdw_sim.control import Gait
+from ppdw_sim.description.control import Gait
 
 
 @dataclass

@@ -1,9 +1,9 @@
-"""Gait files -> :class:`ppdw_sim.control.Gait` (the simulator's controller, never a copy of it).
+"""Gait files -> :class:`ppdw_sim.description.control.Gait` (the simulator's controller, never a copy of it).
 
 :func:`load_gait` reads a JSON file and dispatches on its content:
 
 - a genome file (an object with ``loci``, as the evolution writes them) goes through
-  ``ppdw_sim.walker.gait_from_genome_file``, so the servo plays exactly what the simulator evaluated;
+  ``ppdw_sim.description.walker.gait_from_genome_file``, so the servo plays exactly what the simulator evaluated;
 - a hand-written gait file describes oscillators directly, either one joint::
 
       {"joint": "torso", "amplitude_rad": 0.25, "cycle_s": 1.0, "phase_rad": 0.0}
@@ -27,7 +27,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from ppdw_sim.control import Gait, Oscillator
+from ppdw_sim.description.control import Gait, Oscillator
 
 _TEXT_KEYS = {"name", "description"}
 _OSC_KEYS = {"joint", "amplitude_rad", "cycle_s", "phase_rad"}
@@ -88,9 +88,11 @@ def gait_from_dict(data: Any, source: str = "<gait>") -> Gait:
 
 def _gait_from_genome(path: str) -> Gait:
     try:
-        from ppdw_sim.walker import gait_from_genome_file
+        from ppdw_sim.description.walker import gait_from_genome_file
     except ImportError as exc:
-        raise ValueError(f"{path}: genome files need ppdw_sim.walker.gait_from_genome_file ({exc})") from None
+        raise ValueError(
+            f"{path}: genome files need ppdw_sim.description.walker.gait_from_genome_file ({exc})"
+        ) from None
     try:
         gait = gait_from_genome_file(path)
     except ValueError as exc:

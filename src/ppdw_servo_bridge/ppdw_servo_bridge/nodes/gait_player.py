@@ -3,7 +3,7 @@
 Parameters: genome (path), rate_hz, amplitude_scale (changeable while playing), ramp_s,
 duration_s (0 = until stopped), joint_map (["sim_joint:physical_joint", ...], unset = identity),
 min_subscribers (wait for that many subscribers before t = 0). Targets come from
-ppdw_sim.control.Gait.targets_rad through playback.Playback; the node exits when the duration ends.
+ppdw_sim.description.control.Gait.targets_rad through playback.Playback; the node exits when the duration ends.
 """
 
 from __future__ import annotations

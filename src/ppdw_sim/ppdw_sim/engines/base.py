@@ -1,0 +1,148 @@
+"""The engine interface: what the episode loop, the renderer, the rigs and the reports ask an engine.
+
+An engine is a folder under ``engines/`` whose ``__init__.py`` holds an object satisfying
+:class:`Engine`, registered by one line in ``engines/__init__.py``. Only engine folders import a
+physics library. The loop (ppdw_sim.simulation) drives a :class:`Session` chunk by chunk:
+
+1. ``engine.session(plan, stepwise)`` builds the world, fills trace row 0 and returns the session;
+2. ``session.advance(fall_height_m)`` runs some steps (at most CHUNK_STEPS; exactly one when
+   stepwise) and fills their trace rows; it returns the last step whose row is complete. It may
+   stop early after a step whose height is below ``fall_height_m`` or whose trunk touches the
+   ground (the rules then find that step);
+3. the loop applies the rules (ppdw_sim.episode.rules) to the completed rows, and ends the episode
+   at the step they name; rows an engine ran beyond it are ignored;
+4. ``session.com_m(k)`` gives the COG of the ending step for the distance, and ``close()`` frees
+   the world.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from ppdw_sim.description.body import WalkerSpec
+from ppdw_sim.episode.plan import EpisodePlan
+from ppdw_sim.episode.trace import Trace
+from ppdw_sim.experiment.config import PhysicsConfig
+
+CHUNK_STEPS = 25
+"""Steps an engine may run before the rules look (a session stops earlier on a fall or a crawl)."""
+
+Pose = tuple[tuple[float, ...], tuple[float, ...]]
+"""A frame's world pose: position xyz (m) and quaternion xyzw."""
+
+
+@runtime_checkable
+class World(Protocol):
+    """A walker on its ground in one engine (what on_frame consumers read)."""
+
+    spec: WalkerSpec
+    link_index: dict[str, int]
+    joint_index: dict[str, int]
+
+    def com(self) -> np.ndarray:
+        """Whole-body centre of gravity (m)."""
+
+    def link_com_positions(self) -> np.ndarray:
+        """World centre of mass of every link, root first, shape (n_links, 3) (m)."""
+
+    def link_frame_poses(self) -> dict[str, Pose]:
+        """World pose of every URDF link frame."""
+
+    def joint_states(self, indices: list[int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Angles (rad), velocities (rad/s) and controller torques (N m) of the given joints."""
+
+    def effective_inertias(self, indices: list[int]) -> list[float]:
+        """1 / (M^-1)_jj (kg m^2) of the given joints in the current pose."""
+
+    def trunk_touches_ground(self) -> bool:
+        """Whether a trunk link touches the ground now."""
+
+    def step(self) -> None:
+        """Advance one time step."""
+
+    def close(self) -> None:
+        """Release the world (idempotent)."""
+
+
+class Session(Protocol):
+    """One episode in one engine (module doc)."""
+
+    world: World
+    trace: Trace
+
+    def advance(self, fall_height_m: float) -> int:
+        """Run the next steps; the last step whose trace row is complete."""
+
+    def frame(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q rad, dq rad/s, effort N m) of every movable joint now (effort: the torque each joint's
+        controller applied during the last step)."""
+
+    def com_m(self, step: int) -> np.ndarray:
+        """The COG (m) after step k (k = 0: the start) of a completed row."""
+
+    def close(self) -> None:
+        """Release the world (idempotent)."""
+
+
+@dataclass(frozen=True)
+class JointResponse:
+    """The compliant-joint rig (ppdw_sim.joint_response): one sample per step, t = 0 first."""
+
+    t_s: list[float]
+    angle_rad: list[float]
+    velocity_rad_s: list[float]
+    regime: str  # resolved / viscous / stiff (joint_model.JointRegime.label)
+    inertia_kg_m2: float  # the effective inertia the joint model used (from the mass matrix)
+
+    def to_dict(self) -> dict:
+        """JSON-ready dict."""
+        return dict(self.__dict__)
+
+
+@dataclass(frozen=True)
+class RigSetup:
+    """The compliant-joint rig's inputs: one link on a hinge (axis y) from a fixed base, no gravity,
+    no contact, a constant load torque about the hinge (validated by ppdw_sim.joint_response)."""
+
+    elasticity: float  # N m / rad
+    viscosity: float  # N m s / rad
+    inertia_kg_m2: float
+    angle0_rad: float
+    duration_s: float
+    load_nm: float
+    velocity0_rad_s: float
+    timestep_s: float
+    solver_iterations: int
+
+
+class Engine(Protocol):
+    """A physics engine behind the one episode loop (module doc)."""
+
+    name: str
+    """The ``physics.engine`` value that selects it."""
+    damper_is_capped_brake: bool
+    """Its compliant joints' damper is a force-capped brake (the report's damper check applies)."""
+    draws_pictures: bool
+    """It can render a walker's poses offscreen (ppdw_sim.render uses the first that can)."""
+
+    def world(self, spec: WalkerSpec, physics: PhysicsConfig) -> World:
+        """A world holding the ground and the walker in its start pose (for posing and reading)."""
+
+    def session(self, plan: EpisodePlan, stepwise: bool) -> Session:
+        """An episode of the plan's walker (stepwise: one step per advance, for on_frame)."""
+
+    def joint_rig(self, setup: RigSetup) -> JointResponse:
+        """The compliant-joint rig through the walkers' own compliant-joint code path."""
+
+    def render_poses(
+        self,
+        spec: WalkerSpec,
+        physics: PhysicsConfig,
+        poses: list[tuple[np.ndarray, Pose, dict[str, float]]],
+        size: tuple[int, int],
+    ) -> list[np.ndarray]:
+        """RGB images (camera target = COG (m), root link frame pose, joint angles rad per frame);
+        engines that do not draw raise NotImplementedError."""

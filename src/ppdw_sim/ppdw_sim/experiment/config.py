@@ -1,0 +1,265 @@
+"""Experiment configuration: one YAML file per experiment/body in ``configs/``.
+
+Every experiment number lives in those files; this module only validates them. Unknown keys, wrong
+types and out-of-range values raise :class:`ConfigError` naming the key.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from ppdw_sim.engines import ENGINE_NAMES
+from ppdw_sim.experiment.kit_config import (
+    BOTTLE_BODIES,
+    ActuatorConfig,
+    KitConfig,
+    check_actuator,
+    servo_defaults,
+)
+from ppdw_sim.experiment.perturbation import (
+    FITNESS_MODES,
+    PerturbationError,
+    Perturbations,
+    parse_perturbations,
+)
+
+ENGINES = ENGINE_NAMES  # the engine registry's names (ppdw_sim.engines)
+BODIES = (
+    "biped",
+    "biped_single_actuator",
+    "biped_active",
+    "quadruped",
+    "ppdw_biped",
+    "ppdw_quadruped",
+    *BOTTLE_BODIES,
+)
+
+
+class ConfigError(ValueError):
+    """A configuration file or dict is invalid; the message names the key."""
+
+
+@dataclass(frozen=True)
+class PhysicsConfig:
+    """Section 2.1 of the paper plus the actuator and integration settings we had to choose."""
+
+    timestep_s: float = 0.01
+    gravity_m_s2: float = 9.8
+    friction: float = 1.0
+    contact_stiffness_n_m: float = 5000.0
+    contact_damping_n_s_m: float = 3000.0
+    oscillator_torque_limit_nm: float = 100.0  # max motor torque of an angle-controlled joint
+    # With an `actuator:` block both limits default to the servo's datasheet (stall torque, no-load
+    # speed); a smaller value is a derated servo. 0 = no speed limit (the ideal motor).
+    oscillator_speed_limit_rad_s: float = 0.0
+    oscillator_position_gain: float = 0.3  # pybullet POSITION_CONTROL gains (constraint ERP-like)
+    oscillator_velocity_gain: float = 1.0
+    solver_iterations: int = 50
+    slope_rad: float = 0.0  # ground pitch; positive = uphill in +x (robustness checks)
+    engine: str = "pybullet"  # physics engine: pybullet (the default) or mujoco (docs/model.md)
+
+
+@dataclass(frozen=True)
+class TerminationConfig:
+    """Section 2.2(ii): fall and stuck terminations, both giving fitness -1.0."""
+
+    fall_height_ratio: float = 0.1  # fell when COG height < ratio * initial COG height ("drops 90%")
+    crawl_contact: bool = True  # "crawled" when a trunk link (torso/hip, not a leg) touches ground
+    stuck_distance_m: float = 0.005  # stuck when no foot moves more than this ...
+    stuck_window_s: float = 1.0  # ... within one such window (consecutive, non-overlapping)
+    fitness_on_termination: float = -1.0
+
+
+@dataclass(frozen=True)
+class EnergyConfig:
+    """Section 2.6 / Table 6: the paper computes its efficiency "with average torque 25 Nm"."""
+
+    paper_average_torque_nm: float = 25.0  # tau in equations 2-3 for energy_paper_25nm_j
+
+
+@dataclass(frozen=True)
+class GAConfig:
+    """Table 1 of the paper."""
+
+    seeds: int = 30
+    generations: int = 200
+    population: int = 200
+    crossover_rate: float = 0.1
+    mutation_rate: float = 0.1
+    fitness: str = "nominal"  # nominal | worst_case | mean over the perturbations (perturbation.py)
+
+
+@dataclass(frozen=True)
+class ExperimentConfig:
+    """A validated experiment: body family, episode length, physics, terminations, GA."""
+
+    name: str
+    body: str
+    duration_s: float = 10.0
+    total_mass_kg: float = 20.0
+    physics: PhysicsConfig = field(default_factory=PhysicsConfig)
+    termination: TerminationConfig = field(default_factory=TerminationConfig)
+    energy: EnergyConfig = field(default_factory=EnergyConfig)
+    ga: GAConfig = field(default_factory=GAConfig)
+    actuator: ActuatorConfig = field(default_factory=ActuatorConfig)
+    kit: KitConfig = field(default_factory=KitConfig)
+    description: str = ""
+    source_path: str = ""
+    perturbations: Perturbations | None = None  # robust fitness conditions (perturbation.py)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON/YAML-safe dict holding the whole config (round-trips through config_from_dict).
+
+        ``ga.fitness: nominal`` and an absent ``perturbations`` are left out, so a config without
+        them has the dict (and stored run config) it had before robust fitness existed."""
+        d = dataclasses.asdict(dataclasses.replace(self, perturbations=None))
+        del d["perturbations"]
+        if self.perturbations is not None:
+            d["perturbations"] = self.perturbations.to_dict()
+        if d["ga"]["fitness"] == "nominal":
+            del d["ga"]["fitness"]
+        return d
+
+    def with_overrides(
+        self,
+        seeds: int | None = None,
+        generations: int | None = None,
+        population: int | None = None,
+        duration_s: float | None = None,
+        engine: str | None = None,
+    ) -> ExperimentConfig:
+        """A copy with the given GA sizes / episode duration / physics engine replaced (None keeps),
+        validated."""
+        d = self.to_dict()
+        for key, value in (("seeds", seeds), ("generations", generations), ("population", population)):
+            if value is not None:
+                d["ga"][key] = value
+        if duration_s is not None:
+            d["duration_s"] = duration_s
+        if engine is not None:
+            d["physics"]["engine"] = engine
+        return config_from_dict(d)
+
+
+def _build(cls: type, data: Any, where: str) -> Any:
+    prefix = f"{where}: " if where else ""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{prefix}expected a mapping, got {type(data).__name__}")
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        raise ConfigError(f"{prefix}unknown key(s) {unknown}; allowed: {sorted(fields)}")
+    kwargs: dict[str, Any] = {}
+    for name, value in data.items():
+        default = fields[name].default
+        if default is dataclasses.MISSING and fields[name].default_factory is not dataclasses.MISSING:
+            default = fields[name].default_factory()
+        key = f"{where}.{name}" if where else name
+        if dataclasses.is_dataclass(default):
+            kwargs[name] = _build(type(default), value, key)
+        elif isinstance(default, bool):
+            if not isinstance(value, bool):
+                raise ConfigError(f"{key}: expected true/false, got {value!r}")
+            kwargs[name] = value
+        elif isinstance(default, int):
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise ConfigError(f"{key}: expected an integer, got {value!r}")
+            kwargs[name] = value
+        elif isinstance(default, float):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ConfigError(f"{key}: expected a finite number, got {value!r}")
+            kwargs[name] = float(value)
+        else:
+            if not isinstance(value, str):
+                raise ConfigError(f"{key}: expected a string, got {value!r}")
+            kwargs[name] = value
+    return cls(**kwargs)
+
+
+def _check_ranges(c: ExperimentConfig) -> None:
+    def need(ok: bool, msg: str) -> None:
+        if not ok:
+            raise ConfigError(msg)
+
+    need(c.body in BODIES, f"body: {c.body!r} is not one of {list(BODIES)}")
+    need(bool(c.name), "name: must not be empty")
+    need(0.0 < c.duration_s <= 600.0, f"duration_s: {c.duration_s} not in (0, 600]")
+    need(c.total_mass_kg > 0.0, f"total_mass_kg: {c.total_mass_kg} must be > 0")
+    check_actuator(c, need)
+    p = c.physics
+    need(0.0 < p.timestep_s <= 0.05, f"physics.timestep_s: {p.timestep_s} not in (0, 0.05]")
+    need(p.gravity_m_s2 >= 0.0, f"physics.gravity_m_s2: {p.gravity_m_s2} must be >= 0")
+    need(p.friction >= 0.0, f"physics.friction: {p.friction} must be >= 0")
+    need(p.contact_stiffness_n_m > 0.0, "physics.contact_stiffness_n_m must be > 0")
+    need(p.contact_damping_n_s_m >= 0.0, "physics.contact_damping_n_s_m must be >= 0")
+    need(p.oscillator_torque_limit_nm > 0.0, "physics.oscillator_torque_limit_nm must be > 0")
+    need(p.solver_iterations >= 1, "physics.solver_iterations must be >= 1")
+    need(p.engine in ENGINES, f"physics.engine: {p.engine!r} is not one of {list(ENGINES)}")
+    need(abs(p.slope_rad) < 0.5, f"physics.slope_rad: {p.slope_rad} must be within +-0.5")
+    t = c.termination
+    need(
+        0.0 < t.fall_height_ratio < 1.0, f"termination.fall_height_ratio: {t.fall_height_ratio} not in (0, 1)"
+    )
+    need(t.stuck_distance_m >= 0.0, "termination.stuck_distance_m must be >= 0")
+    need(t.stuck_window_s > 0.0, "termination.stuck_window_s must be > 0")
+    need(c.energy.paper_average_torque_nm > 0.0, "energy.paper_average_torque_nm must be > 0")
+    g = c.ga
+    need(g.seeds >= 1, f"ga.seeds: {g.seeds} must be >= 1")
+    need(g.generations >= 1, f"ga.generations: {g.generations} must be >= 1")
+    need(g.population >= 2, f"ga.population: {g.population} must be >= 2")
+    need(0.0 <= g.crossover_rate <= 1.0, f"ga.crossover_rate: {g.crossover_rate} not in [0, 1]")
+    need(0.0 <= g.mutation_rate <= 1.0, f"ga.mutation_rate: {g.mutation_rate} not in [0, 1]")
+    need(g.fitness in FITNESS_MODES, f"ga.fitness: {g.fitness!r} is not one of {list(FITNESS_MODES)}")
+    pert = c.perturbations
+    need(
+        g.fitness == "nominal" or pert is not None,
+        f"ga.fitness: {g.fitness} needs a perturbations block (the conditions to take the {g.fitness} over)",
+    )
+    if pert is not None:
+        slope = pert.ranges.get("slope_deg", (0.0, 0.0))
+        need(
+            all(abs(p.slope_rad + math.radians(s)) < 0.5 for s in slope),
+            f"perturbations.slope_deg: {list(slope)} plus physics.slope_rad leaves +-0.5 rad",
+        )
+
+
+def config_from_dict(data: dict[str, Any], source_path: str = "") -> ExperimentConfig:
+    """Validate a config mapping; raises ConfigError naming the offending key."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"config: expected a mapping, got {type(data).__name__}")
+    data = dict(data)
+    if source_path:
+        data["source_path"] = source_path
+    for key in ("name", "body"):
+        if key not in data:
+            raise ConfigError(f"{key}: required key missing")
+    pert = data.pop("perturbations", None)
+    config = _build(ExperimentConfig, servo_defaults(data), "")
+    if pert is not None:
+        try:
+            config = dataclasses.replace(config, perturbations=parse_perturbations(pert))
+        except PerturbationError as exc:
+            raise ConfigError(str(exc)) from None
+    _check_ranges(config)
+    return config
+
+
+def load_config(path: str | Path) -> ExperimentConfig:
+    """Load and validate ``configs/<name>.yaml``; errors name the file and the key."""
+    p = Path(path)
+    if not p.is_file():
+        raise ConfigError(f"config file not found: {p}")
+    try:
+        data = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{p}: not valid YAML: {exc}") from exc
+    try:
+        return config_from_dict(data, source_path=str(p))
+    except ConfigError as exc:
+        raise ConfigError(f"{p}: {exc}") from exc
