@@ -19,6 +19,7 @@ from collections import Counter
 from pathlib import Path
 
 import pytest
+from bag_check import read_bag, statistics_counts
 from conftest import REPO, executable
 from mcap.records import Channel, Message, Metadata
 from ppdw_evolve.mcap.reader import RecordStream, iter_raw_messages, part_paths, scan
@@ -125,6 +126,8 @@ def test_kill_9_at_five_points_then_resume_logs_each_generation_once(tmp_path, r
     assert p.returncode == -signal.SIGKILL, p.stderr
     assert committed(db) == sorted(order[:4])
     assert "repaired" in p.stderr and "demo_0.mcap" in p.stderr  # the crashed file made complete
+    decoded, _, listed = read_bag(folder)  # the resume wrote metadata.yaml once it had repaired
+    assert listed == ["demo_0.mcap"] and decoded == statistics_counts([folder / "demo_0.mcap"])
     # 3. during a replay write: G4 recovered, G5 committed, half its replay flushed, killed.
     p = evolve(tmp_path, *mode, "-p", "resume:=true", kill="replay:1:5")
     assert p.returncode == -signal.SIGKILL, p.stderr
@@ -168,6 +171,34 @@ def test_kill_9_at_five_points_then_resume_logs_each_generation_once(tmp_path, r
     assert info.returncode == 0, info.stderr
     assert "Topic: /evolve/progress | Type: diagnostic_msgs/msg/DiagnosticStatus | Count: 6" in info.stdout
     assert "Index:             complete" in info.stdout
+    decoded, count, listed = read_bag(folder)  # one rosbag2 bag for an independent reader
+    assert listed == [f.name for f in files]
+    assert decoded == statistics_counts(files) and count == sum(decoded.values())
+    assert decoded["/evolve/progress"] == 6
+
+
+@pytest.mark.timeout(200)
+def test_a_crashed_then_resumed_folder_opens_as_one_bag(tmp_path, reference):
+    """kill -9, then resume: two files, one ``metadata.yaml`` listing both; every message decodes
+    with rosbags' Jazzy typestore and the counts are the files' MCAP statistics."""
+    folder = tmp_path / "logs" / "demo"
+    p = evolve(tmp_path, kill="commit:3")
+    assert p.returncode == -signal.SIGKILL, p.stderr
+    assert not (folder / "metadata.yaml").exists()  # killed before it closed its file
+    with pytest.raises(FileNotFoundError):
+        read_bag(folder)
+    p = evolve(tmp_path, "-p", "resume:=true")
+    assert p.returncode == 0, p.stderr + p.stdout
+    files = log_files(folder, "demo")
+    assert [f.name for f in files] == ["demo_0.mcap", "demo_1.mcap"]
+    decoded, count, listed = read_bag(folder)
+    assert listed == ["demo_0.mcap", "demo_1.mcap"]
+    assert decoded == statistics_counts(files) and count == sum(decoded.values())
+    assert decoded["/evolve/progress"] == 6 and decoded["/evolve/results"] == 6 * 6
+    ref = reference["tmp"] / "logs" / "demo"
+    ref_decoded, _, ref_listed = read_bag(ref)  # the uninterrupted run's folder is a bag too
+    assert ref_listed == ["demo_0.mcap"] and ref_decoded == decoded
+    assert not list(folder.glob(".*.tmp"))
 
 
 @pytest.mark.timeout(120)

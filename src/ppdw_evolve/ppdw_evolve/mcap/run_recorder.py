@@ -5,7 +5,9 @@ Layout: one folder per run, `<record_dir>/<name>/`, holding numbered files `<nam
 `<name>_1.mcap`...: each process (the first run, every resume) writes the next number; nothing is
 ever overwritten (files are created exclusively). Every file carries a `ppdw_run` metadata record
 (config name, the run's start time from the database, the database path, the marker topic) that
-ties the folder to its database: a new run refuses a folder holding another run's files.
+ties the folder to its database: a new run refuses a folder holding another run's files. The
+folder is one rosbag2 bag: its `metadata.yaml` (:mod:`ppdw_evolve.mcap.bag`) lists every file and
+is rewritten when a process closes its file and when a resume has repaired the folder.
 
 Per generation, after it is committed to the database, on one timeline that starts at the run's
 start (wall clock, ns): every episode result (`/evolve/results`, std_msgs/String JSON, one message
@@ -41,6 +43,7 @@ from ppdw_sim.episode import Episode
 from ppdw_sim.families import decode_for
 from ppdw_sim.urdf import to_urdf
 
+from ppdw_evolve.mcap.bag import write_bag_metadata
 from ppdw_evolve.mcap.reader import RecordStream, is_finished, iter_decoded, scan
 from ppdw_evolve.mcap.recorder import Recorder
 from ppdw_evolve.mcap.repair import RUN_METADATA, TORN_METADATA, RepairResult, repair_all
@@ -200,6 +203,8 @@ class RunRecorder:
         self.folder.mkdir(parents=True, exist_ok=True)
         existing = log_files(self.folder, name)
         self.repaired: list[RepairResult] = repair_all(existing, MARKER_TOPIC)
+        if existing:  # every file is finished now: the folder opens as one bag (its metadata.yaml)
+            write_bag_metadata(self.folder, existing)
         self.logged = logged_generations(existing)
         end_ns = max((scan(p).end_ns for p in existing), default=0)
         next_index = 0
@@ -251,8 +256,10 @@ class RunRecorder:
         return log_files(self.folder, self.name)
 
     def close(self) -> None:
-        """Finish the file (summary and index); idempotent. Closed in the middle of a generation
-        (an error while writing it), the file is marked torn so the next resume repairs it."""
+        """Finish the file (summary and index) and write the folder's ``metadata.yaml`` (every file
+        of the run: one rosbag2 bag); idempotent. Closed in the middle of a generation (an error
+        while writing it), the file is marked torn so the next resume repairs it (and rewrites the
+        metadata then)."""
         self._closed = True
         if self.recorder is None:
             return
@@ -264,3 +271,4 @@ class RunRecorder:
             pairs = ",".join(f"{s}:{g}" for s, g in self._this_file)
             recorder.add_metadata(GENERATIONS_METADATA, {"pairs": pairs})
         recorder.close()
+        write_bag_metadata(self.folder, self.paths())

@@ -239,11 +239,12 @@ def parse_offered_qos_profiles(text: str) -> list[QosOffer]:
     return offers
 
 
-def bag_metadata_yaml(files: list[dict[str, Any]], topics: list[dict[str, Any]], ros_distro: str) -> str:
-    """rosbag2 ``BagMetadata`` (version 9) YAML, the ``serialized_metadata`` of the ``rosbag2`` record.
+def bag_metadata_dict(files: list[dict[str, Any]], topics: list[dict[str, Any]], ros_distro: str) -> dict:
+    """rosbag2 ``BagMetadata`` (version 9, Jazzy), as the mapping rosbag2's ``yaml.hpp`` writes.
 
     ``files``: dicts with path, count, start, end (ns); ``topics``: dicts with name, type,
-    qos_yaml, type_hash, count.
+    qos_yaml, type_hash, count. The ``serialized_metadata`` of a file's ``rosbag2`` record, and
+    (under ``rosbag2_bagfile_information``) a bag folder's ``metadata.yaml``.
     """
     used = [f for f in files if f["count"] > 0]
     start = min((f["start"] for f in used), default=0)
@@ -282,4 +283,11 @@ def bag_metadata_yaml(files: list[dict[str, Any]], topics: list[dict[str, Any]],
         "custom_data": None,
         "ros_distro": ros_distro,
     }
-    return yaml.safe_dump(meta, sort_keys=False, default_flow_style=False)
+    return meta
+
+
+def bag_metadata_yaml(files: list[dict[str, Any]], topics: list[dict[str, Any]], ros_distro: str) -> str:
+    """:func:`bag_metadata_dict` as YAML: the ``serialized_metadata`` of the ``rosbag2`` record."""
+    return yaml.safe_dump(
+        bag_metadata_dict(files, topics, ros_distro), sort_keys=False, default_flow_style=False
+    )

@@ -3,7 +3,9 @@
 Works on finished files (read from the summary section) and on unfinished ones (recorder killed:
 the complete chunks are scanned). A split recording is given by its output name or any part, an
 evolve run's log by its folder. ``--repair`` first makes every unfinished file complete again
-(``ppdw_evolve.mcap.repair``: re-indexed with its summary, rewritten atomically).
+(``ppdw_evolve.mcap.repair``: re-indexed with its summary, rewritten atomically) and, for a folder,
+writes its rosbag2 ``metadata.yaml`` (``ppdw_evolve.mcap.bag``; what ``ros2 bag reindex`` does), so
+``ros2 bag info`` and the ``rosbags`` reader open the folder as one bag.
 """
 
 from __future__ import annotations
@@ -13,7 +15,9 @@ import datetime as dt
 import logging
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
+from ppdw_evolve.mcap.bag import write_bag_metadata
 from ppdw_evolve.mcap.reader import FileInfo, part_paths, scan
 from ppdw_evolve.mcap.repair import repair_all
 
@@ -93,7 +97,8 @@ def main(args: list[str] | None = None) -> None:
     )
     parser.add_argument(
         "--repair", action="store_true",
-        help="first rewrite unfinished files complete (summary and indexes; an evolve log keeps whole generations)",
+        help="first rewrite unfinished files complete (summary and indexes; an evolve log keeps whole "
+        "generations); for a folder, then write its rosbag2 metadata.yaml",
     )  # fmt: skip
     parsed = parser.parse_args(sys.argv[1:] if args is None else args)
     code = 0
@@ -103,6 +108,8 @@ def main(args: list[str] | None = None) -> None:
             if parsed.repair:
                 for result in repair_all(parts):
                     sys.stdout.write(result.line() + "\n")
+                if Path(path).is_dir():
+                    sys.stdout.write(f"wrote {write_bag_metadata(path, parts)} ({len(parts)} files)\n")
             infos = [scan(p) for p in parts]
         except (OSError, ValueError) as exc:
             _LOG.error("%s: %s", path, exc)
