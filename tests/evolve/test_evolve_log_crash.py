@@ -221,6 +221,44 @@ def test_a_log_folder_of_another_run_is_refused_before_anything_is_written(tmp_p
     assert (folder / "demo_0.mcap").read_bytes() == before
 
 
+@pytest.mark.timeout(200)
+def test_an_export_folder_of_another_run_is_refused_and_a_resume_exports_into_its_own(tmp_path, reference):
+    """The reference run's export folder (as `make demo`'s would be) is another run's for a new
+    database: refused in one line before anything is written. A killed run resumed, and a
+    finished run resumed again, export into their own folder."""
+    best = tmp_path / "best"
+    shutil.copytree(reference["tmp"] / "best", best)
+    before = {p.name: p.read_bytes() for p in best.iterdir()}
+    assert sorted(before) == ["best_seed0.json", "best_seed1.json", "ppdw_export.json"]
+    new = evolve(tmp_path)
+    assert new.returncode == 2, new.stderr
+    (line,) = [ln for ln in new.stderr.splitlines() if "export:" in ln]
+    assert (f"export: {best} holds the export of another run (demo, started " in line
+            and f"database {reference['tmp'] / 'run.sqlite'}); export elsewhere (export_dir:=DIR) "
+                f"or delete {best}" in line), line  # fmt: skip
+    assert not (tmp_path / "run.sqlite").exists() and not (tmp_path / "logs").exists()
+    assert {p.name: p.read_bytes() for p in best.iterdir()} == before
+    shutil.rmtree(best)
+    p = evolve(tmp_path, kill="commit:3")
+    assert p.returncode == -signal.SIGKILL, p.stderr
+    assert not best.exists()  # a run exports when it ends
+    p = evolve(tmp_path, "-p", "resume:=true")
+    assert p.returncode == 0, p.stderr + p.stdout
+    marker = json.loads((best / "ppdw_export.json").read_text())
+    assert marker["database"] == str(tmp_path / "run.sqlite")
+    genomes = {n: (best / n).read_bytes() for n in ("best_seed0.json", "best_seed1.json")}
+    for name, data in genomes.items():  # the same walkers as the uninterrupted run's
+        assert data == (reference["tmp"] / "best" / name).read_bytes()
+    (best / "best_seed0.plan.png").write_bytes(b"plan")  # e.g. export drew its plan meanwhile
+    p = evolve(tmp_path, "-p", "resume:=true")  # nothing left to evolve: exports again, same run
+    assert p.returncode == 0, p.stderr + p.stdout
+    assert {n: (best / n).read_bytes() for n in genomes} == genomes
+    assert (best / "best_seed0.plan.png").read_bytes() == b"plan"  # same genome: its plan stays
+    again = json.loads((best / "ppdw_export.json").read_text())
+    assert {k: again[k] for k in ("run_started_at", "config_sha256")} == {
+        k: marker[k] for k in ("run_started_at", "config_sha256")}  # fmt: skip
+
+
 def _make_other_run(db: Path) -> None:
     """Give a copied database another run start time (as if it were another run)."""
     import sqlite3

@@ -19,9 +19,11 @@ from ppdw_evolve.evaluation.base import EvaluationError, Evaluator
 from ppdw_evolve.evolution.progress import format_progress
 from ppdw_evolve.evolution.run import generation_record, run_evolution
 from ppdw_evolve.store.export import export_best
+from ppdw_evolve.store.export_folder import check_export_folder, run_identity
 from ppdw_evolve.store.results import ResultsStore, StoreError
 
 log = logging.getLogger("ppdw_evolve")
+EXPORT_OPTION = "export_dir:=DIR"
 
 
 class JobError(RuntimeError):
@@ -89,7 +91,10 @@ class EvolveJob:
         self.extra_on_generation = on_generation
         self.config = effective_config(settings)
         self.db = Path(settings.db or f"results/{self.config.name}.sqlite")
-        self.export_dir = Path(settings.export_dir or f"results/{self.config.name}_best")
+        # beside the database, named after it: one run's database, one export folder
+        self.export_dir = (
+            Path(settings.export_dir) if settings.export_dir else self.db.with_name(f"{self.db.stem}_best")
+        )
         self.seeds = list(range(settings.seed_offset, settings.seed_offset + self.config.ga.seeds))
         self.store: ResultsStore | None = None
         self.evaluator: Evaluator | None = None
@@ -158,22 +163,33 @@ class EvolveJob:
         if self.extra_on_generation:
             self.extra_on_generation(record)
 
-    def _check_log_folder(self) -> None:
-        """Before anything is created: refuse a log folder that holds another run's files."""
+    def _stored_run(self) -> dict | None:
+        """The database's run row (``run_info``), None if there is no database or no run in it."""
+        if not self.db.exists():
+            return None
+        try:
+            with ResultsStore.open_readonly(self.db) as store:
+                return store.run_info()
+        except StoreError:
+            return None
+
+    def _check_folders(self) -> None:
+        """Before anything is created: refuse a log or export folder that holds another run's files
+        (a new run needs folders without a run's files; a resume, folders of its own run)."""
         from ppdw_evolve.mcap.run_recorder import check_log_folder
 
-        started = None
-        if self.db.exists():
-            try:
-                with ResultsStore.open_readonly(self.db) as store:
-                    started = store.run_info()["started_at"]
-            except StoreError:
-                started = None
-        if started is not None and not self.s.resume:
+        info = self._stored_run()
+        if info is not None and not self.s.resume:
             return  # the store refuses this run (resume it, or another db): its message says so
-        problem = check_log_folder(Path(self.s.record_dir), self.config.name, started)
+        if self.s.record:
+            problem = check_log_folder(Path(self.s.record_dir), self.config.name,
+                                       info["started_at"] if info else None)  # fmt: skip
+            if problem:
+                raise JobError(f"record: {problem}")
+        identity = run_identity(info, self.db) if info else None
+        problem = check_export_folder(self.export_dir, identity, EXPORT_OPTION)
         if problem:
-            raise JobError(f"record: {problem}")
+            raise JobError(f"export: {problem}")
 
     def _open_log(self) -> None:
         """Open the run's log and re-record what the database holds but the log does not."""
@@ -232,8 +248,7 @@ class EvolveJob:
 
     def run(self) -> dict:
         """Evolve every seed; returns where the results are and the best fitness per seed."""
-        if self.s.record:
-            self._check_log_folder()
+        self._check_folders()
         if self.s.scheduler_address and self.s.cluster:
             raise JobError("give scheduler_address or cluster, not both")
         if self.s.backend != "dask" and (self.s.scheduler_address or self.s.cluster):
@@ -266,7 +281,10 @@ class EvolveJob:
             raise KeyboardInterrupt
         self.store.close()
         self.store = None
-        files = export_best(self.db, self.export_dir)
+        try:
+            files = export_best(self.db, self.export_dir, option=EXPORT_OPTION)
+        except StoreError as exc:
+            raise JobError(f"export: {exc}") from None
         summary = {
             "config": self.config.name,
             "backend": self.s.backend,

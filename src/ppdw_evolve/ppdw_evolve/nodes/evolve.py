@@ -63,7 +63,9 @@ class EvolveNode(Node):
         self.declare_parameter(
             "discover_s", 2.0, d(description="how long to look for sim nodes in the graph")
         )
-        self.declare_parameter("export_dir", "", d(description="best genomes; default results/<name>_best"))
+        self.declare_parameter(
+            "export_dir", "", d(description="best genomes; default <db without .sqlite>_best")
+        )
         self.declare_parameter("record", False, d(description="record an MCAP log of the run"))
         self.declare_parameter("record_dir", "logs", d(description="where MCAP logs go"))
         self.declare_parameter(

@@ -4,6 +4,8 @@ Writes ``DIR/best_seed<N>.json`` per seed (format: :mod:`ppdw_evolve.store.expor
 ``--servo`` also ``DIR/best_seed<N>.servo_<protocol>.yaml``, the bridge params file of that walker
 (:mod:`ppdw_evolve.store.servo_params`); for the bottle kit's bodies also
 ``DIR/best_seed<N>.plan.png``, the walker's build plan (:mod:`ppdw_evolve.report.build_plan`).
+``DIR`` belongs to one run (``DIR/ppdw_export.json``): another run's folder is refused (exit 2),
+and each exported seed's files are replaced as a whole (:mod:`ppdw_evolve.store.export_folder`).
 No ROS needed.
 """
 
@@ -19,7 +21,7 @@ from ppdw_sim.config import BOTTLE_BODIES
 from ppdw_sim.walker import load_genome_file
 
 from ppdw_evolve.report.build_plan import draw_build_plan
-from ppdw_evolve.store.export import export_best
+from ppdw_evolve.store.export import export_run
 from ppdw_evolve.store.results import StoreError
 from ppdw_evolve.store.servo_params import PROTOCOLS, write_servo_params
 
@@ -47,17 +49,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--servo", choices=PROTOCOLS, help="also write each walker's bridge params file for this controller"
     )
     args = parser.parse_args(argv)
+
+    def walker_files(path: Path, doc: dict) -> list[Path]:
+        more = [write_servo_params(path, doc, args.servo)] if args.servo else []
+        if doc["body"] in BOTTLE_BODIES:
+            more.append(_build_plan(path, doc))
+        return more
+
     try:
-        paths = export_best(args.db, args.out, args.seeds)
-        extras = {}
-        for path in paths:
-            doc = json.loads(path.read_text())
-            extras[path] = [write_servo_params(path, doc, args.servo)] if args.servo else []
-            if doc["body"] in BOTTLE_BODIES:
-                extras[path].append(_build_plan(path, doc))
+        extras = export_run(args.db, args.out, args.seeds, walker_files, option="--out DIR")
     except StoreError as exc:
         print(f"export: {exc}", file=sys.stderr)
         return 2
+    paths = list(extras)
     for path in paths:
         doc = json.loads(path.read_text())
         print(f"{path}  seed {doc['seed']} gen {doc['generation']} fitness {doc['fitness']:.3f} m")
