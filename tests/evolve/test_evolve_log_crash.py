@@ -19,6 +19,7 @@ from collections import Counter
 from pathlib import Path
 
 import pytest
+from bag_check import read_bag, statistics_counts
 from conftest import REPO, executable
 from mcap.records import Channel, Message, Metadata
 from ppdw_evolve.mcap.reader import RecordStream, iter_raw_messages, part_paths, scan
@@ -125,6 +126,8 @@ def test_kill_9_at_five_points_then_resume_logs_each_generation_once(tmp_path, r
     assert p.returncode == -signal.SIGKILL, p.stderr
     assert committed(db) == sorted(order[:4])
     assert "repaired" in p.stderr and "demo_0.mcap" in p.stderr  # the crashed file made complete
+    decoded, _, listed = read_bag(folder)  # the resume wrote metadata.yaml once it had repaired
+    assert listed == ["demo_0.mcap"] and decoded == statistics_counts([folder / "demo_0.mcap"])
     # 3. during a replay write: G4 recovered, G5 committed, half its replay flushed, killed.
     p = evolve(tmp_path, *mode, "-p", "resume:=true", kill="replay:1:5")
     assert p.returncode == -signal.SIGKILL, p.stderr
@@ -168,6 +171,34 @@ def test_kill_9_at_five_points_then_resume_logs_each_generation_once(tmp_path, r
     assert info.returncode == 0, info.stderr
     assert "Topic: /evolve/progress | Type: diagnostic_msgs/msg/DiagnosticStatus | Count: 6" in info.stdout
     assert "Index:             complete" in info.stdout
+    decoded, count, listed = read_bag(folder)  # one rosbag2 bag for an independent reader
+    assert listed == [f.name for f in files]
+    assert decoded == statistics_counts(files) and count == sum(decoded.values())
+    assert decoded["/evolve/progress"] == 6
+
+
+@pytest.mark.timeout(200)
+def test_a_crashed_then_resumed_folder_opens_as_one_bag(tmp_path, reference):
+    """kill -9, then resume: two files, one ``metadata.yaml`` listing both; every message decodes
+    with rosbags' Jazzy typestore and the counts are the files' MCAP statistics."""
+    folder = tmp_path / "logs" / "demo"
+    p = evolve(tmp_path, kill="commit:3")
+    assert p.returncode == -signal.SIGKILL, p.stderr
+    assert not (folder / "metadata.yaml").exists()  # killed before it closed its file
+    with pytest.raises(FileNotFoundError):
+        read_bag(folder)
+    p = evolve(tmp_path, "-p", "resume:=true")
+    assert p.returncode == 0, p.stderr + p.stdout
+    files = log_files(folder, "demo")
+    assert [f.name for f in files] == ["demo_0.mcap", "demo_1.mcap"]
+    decoded, count, listed = read_bag(folder)
+    assert listed == ["demo_0.mcap", "demo_1.mcap"]
+    assert decoded == statistics_counts(files) and count == sum(decoded.values())
+    assert decoded["/evolve/progress"] == 6 and decoded["/evolve/results"] == 6 * 6
+    ref = reference["tmp"] / "logs" / "demo"
+    ref_decoded, _, ref_listed = read_bag(ref)  # the uninterrupted run's folder is a bag too
+    assert ref_listed == ["demo_0.mcap"] and ref_decoded == decoded
+    assert not list(folder.glob(".*.tmp"))
 
 
 @pytest.mark.timeout(120)
@@ -188,6 +219,44 @@ def test_a_log_folder_of_another_run_is_refused_before_anything_is_written(tmp_p
     assert "holds the log of another run" in other.stderr
     assert sorted(p.name for p in folder.iterdir()) == ["demo_0.mcap"]
     assert (folder / "demo_0.mcap").read_bytes() == before
+
+
+@pytest.mark.timeout(200)
+def test_an_export_folder_of_another_run_is_refused_and_a_resume_exports_into_its_own(tmp_path, reference):
+    """The reference run's export folder (as `make demo`'s would be) is another run's for a new
+    database: refused in one line before anything is written. A killed run resumed, and a
+    finished run resumed again, export into their own folder."""
+    best = tmp_path / "best"
+    shutil.copytree(reference["tmp"] / "best", best)
+    before = {p.name: p.read_bytes() for p in best.iterdir()}
+    assert sorted(before) == ["best_seed0.json", "best_seed1.json", "ppdw_export.json"]
+    new = evolve(tmp_path)
+    assert new.returncode == 2, new.stderr
+    (line,) = [ln for ln in new.stderr.splitlines() if "export:" in ln]
+    assert (f"export: {best} holds the export of another run (demo, started " in line
+            and f"database {reference['tmp'] / 'run.sqlite'}); export elsewhere (export_dir:=DIR) "
+                f"or delete {best}" in line), line  # fmt: skip
+    assert not (tmp_path / "run.sqlite").exists() and not (tmp_path / "logs").exists()
+    assert {p.name: p.read_bytes() for p in best.iterdir()} == before
+    shutil.rmtree(best)
+    p = evolve(tmp_path, kill="commit:3")
+    assert p.returncode == -signal.SIGKILL, p.stderr
+    assert not best.exists()  # a run exports when it ends
+    p = evolve(tmp_path, "-p", "resume:=true")
+    assert p.returncode == 0, p.stderr + p.stdout
+    marker = json.loads((best / "ppdw_export.json").read_text())
+    assert marker["database"] == str(tmp_path / "run.sqlite")
+    genomes = {n: (best / n).read_bytes() for n in ("best_seed0.json", "best_seed1.json")}
+    for name, data in genomes.items():  # the same walkers as the uninterrupted run's
+        assert data == (reference["tmp"] / "best" / name).read_bytes()
+    (best / "best_seed0.plan.png").write_bytes(b"plan")  # e.g. export drew its plan meanwhile
+    p = evolve(tmp_path, "-p", "resume:=true")  # nothing left to evolve: exports again, same run
+    assert p.returncode == 0, p.stderr + p.stdout
+    assert {n: (best / n).read_bytes() for n in genomes} == genomes
+    assert (best / "best_seed0.plan.png").read_bytes() == b"plan"  # same genome: its plan stays
+    again = json.loads((best / "ppdw_export.json").read_text())
+    assert {k: again[k] for k in ("run_started_at", "config_sha256")} == {
+        k: marker[k] for k in ("run_started_at", "config_sha256")}  # fmt: skip
 
 
 def _make_other_run(db: Path) -> None:
