@@ -26,6 +26,7 @@ setup(
             "mcap_info = ppdw_evolve.nodes.mcap_info:main",
             "report = ppdw_evolve.nodes.report:main",
             "robustness = ppdw_evolve.nodes.robustness:main",
+            "convergence = ppdw_evolve.nodes.convergence:main",
             "sensitivity = ppdw_evolve.nodes.sensitivity:main",
             "cluster_jobs = ppdw_evolve.nodes.cluster_jobs:main",
         ],

@@ -14,10 +14,12 @@ from pathlib import Path
 import numpy as np
 from ppdw_sim.description.control import Oscillator
 
+from ppdw_evolve.report import convergence as conv
 from ppdw_evolve.report import damper_check, data, exp2, paper, passive_swing, robust_fitness, trials
 from ppdw_evolve.report import figures as figs
 from ppdw_evolve.report import markdown as md
 from ppdw_evolve.report.robustness import (
+    OTHER_ENGINE,
     ROBUST_MIN_KEPT,
     VARIANT_NAMES,
     RobustnessReport,
@@ -41,11 +43,13 @@ log = logging.getLogger(__name__)
 
 @dataclass(frozen=True)
 class ReportOptions:
-    """What to include: ``top`` walkers in Table 6, robustness checks, rendering, worker processes,
-    and a hand-written Markdown file (``notes``) placed after the run's header."""
+    """What to include: ``top`` walkers in Table 6, robustness checks (and the convergence summary
+    from them; ``convergence_sweep`` adds dt/4 and dt/10 in every engine), rendering, worker
+    processes, and a hand-written Markdown file (``notes``) placed after the run's header."""
 
     top: int = 9
     robustness: bool = True
+    convergence_sweep: bool = True
     render: bool = True
     workers: int = 1
     notes: str | None = None
@@ -246,6 +250,43 @@ def _robustness(run: data.RunData, out: Path, rep: RobustnessReport) -> list[str
     return lines
 
 
+def _convergence(run: data.RunData, out: Path, rep: RobustnessReport, opt: ReportOptions) -> list[str]:
+    """The convergence section: the robustness checks' nominal, dt/2 and other-engine episodes
+    (not re-simulated), plus the dt/4 and dt/10 sweep in every engine if ``opt.convergence_sweep``."""
+    cfg = {k: v for k, v in run.config.to_dict().items() if k != "source_path"}
+    own, walkers, known = run.config.physics.engine, [], {}
+    loci = {w.seed: tuple(w.loci) for w in run.walkers}
+    for r in rep.rows:
+        w = conv.StudyWalker(f"seed {r.seed}", cfg, loci[r.seed])
+        walkers.append(w)
+        known[(w.name, own, 1.0)], known[(w.name, own, conv.HALF)] = r.nominal, r.variants["dt/2"]
+        if r.variants[OTHER_ENGINE].get("distance_m") is not None:
+            known[(w.name, conv.other_engine(own), 1.0)] = r.variants[OTHER_ENGINE]
+    if opt.convergence_sweep:
+        results = conv.run_study(walkers, conv.DT_FACTORS, workers=opt.workers, known=known)
+    else:
+        results = conv.run_study(walkers, (1.0, conv.HALF), engines=(), known=known)
+    skipped = [f"seed {s}" for s in rep.skipped]
+    lines = ["## Convergence: time step and engine", "", conv.definition_text(), "",
+             conv.summary_table(results, skipped), "",
+             f"**{conv.summary_line(results, len(skipped))}**" + (" (a seed whose stored best did not complete "
+             "counts as not converged)." if skipped else "."), ""]  # fmt: skip
+    lines += [f"- {wc.walker.name}: {wc.note}" for wc in results if wc.note] + (
+        [""] if any(wc.note for wc in results) else []
+    )
+    if opt.convergence_sweep and results:
+        conv.write_plot(results, out / "convergence.png")
+        lines += [md.image("convergence.png", "convergence"), "",
+                  f"Distance vs time step ({', '.join(conv.dt_label(f) for f in conv.DT_FACTORS)}) in every engine; "
+                  "`convergence --db DB` prints every episode (distance, mean speed, termination).", ""]  # fmt: skip
+    else:
+        lines += [
+            "`convergence --db DB` adds dt/4 and dt/10 in every engine (a table of every episode and a plot).",
+            "",
+        ]
+    return lines
+
+
 def build_report(
     db: str, out: str | Path, active_db: str | None = None, options: ReportOptions | None = None
 ) -> Path:
@@ -284,7 +325,7 @@ def build_report(
     lines += damper_check.section(run)
     lines += _table10(run, out) + _pictures(run, out, opt.render)
     if rep is not None:
-        lines += _robustness(run, out, rep)
+        lines += _robustness(run, out, rep) + _convergence(run, out, rep, opt)
     lines += trials.section(db)
     text = "\n".join(lines) + "\n"
     path = out / "report.md"

@@ -141,3 +141,42 @@ def robustness_heatmap(
     fig.colorbar(im, ax=ax, label="distance kept (x nominal)")
     ax.set_title("* = fell or stuck before the end", fontsize=8)
     return _save(fig, path)
+
+
+def convergence_plot(
+    walkers: Sequence[tuple[str, float, dict[str, list[tuple[float, float, bool]]]]],
+    band: tuple[float, float],
+    path: Path,
+) -> Path:
+    """Distance (m) vs time step (s, log x) per walker, one line per engine: ``walkers`` =
+    (name, nominal distance or NaN, {engine: [(dt_s, distance_m, completed)]}). Hollow markers: the
+    episode ended early; shaded: ``band`` (kept fractions, e.g. 0.7-1.43) of the nominal distance."""
+    n = max(1, len(walkers))
+    cols = min(n, 4)
+    rows = -(-n // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.6 * rows), squeeze=False)
+    for ax in axes.flat[len(walkers) :]:
+        ax.set_visible(False)
+    for ax, (name, d0, lines) in zip(axes.flat, walkers, strict=False):
+        if np.isfinite(d0) and d0 > 0:
+            ax.axhspan(band[0] * d0, band[1] * d0, color="tab:green", alpha=0.12, lw=0)
+        for engine, pts in lines.items():
+            pts = sorted(pts)
+            (line,) = ax.plot([p[0] for p in pts], [p[1] for p in pts], lw=1, label=engine)
+            for dt, d, ok in pts:
+                ax.scatter(
+                    [dt],
+                    [d],
+                    s=22,
+                    edgecolors=line.get_color(),
+                    facecolors=line.get_color() if ok else "none",
+                )
+        ax.axhline(0.0, color="grey", lw=0.6, ls=":")
+        ax.set_xscale("log")
+        ax.set_title(name, fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.set_xlabel("time step (s)", fontsize=7)
+        ax.set_ylabel("distance (m)", fontsize=7)
+        ax.legend(fontsize=6)
+    fig.suptitle("hollow: ended early; shaded: converged band of the nominal distance", fontsize=8)
+    return _save(fig, path)
