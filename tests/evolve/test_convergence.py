@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -269,3 +271,15 @@ def test_cli_bad_input(genome_files, tmp_path, capsys):
     bad.write_text("{not json")
     assert convergence_cli.main(["--genome", str(bad)]) == 2
     assert "not readable JSON" in capsys.readouterr().err
+
+
+def test_installed_executable(exe, genome_files, tmp_path):
+    """What `ros2 run ppdw_evolve convergence` starts: exit 2 and one line for bad input, 0 otherwise."""
+    path = str(exe("ppdw_evolve", "convergence"))
+    bad = subprocess.run([path, "--genome", str(genome_files[0]), "--factors", "1,1.5"], capture_output=True,
+                         text=True, timeout=120, env=os.environ.copy())  # fmt: skip
+    assert bad.returncode == 2 and bad.stderr.strip() == "convergence: time-step factor 1.5 not in (0, 1]"
+    ok = subprocess.run([path, "--genome", str(genome_files[0]), "--factors", "1", "--engines", "mujoco"],
+                        capture_output=True, text=True, timeout=120, env=os.environ.copy())  # fmt: skip
+    assert ok.returncode == 0, ok.stderr
+    assert "converged: " in ok.stdout and " of 1 best walkers" in ok.stdout

@@ -16,7 +16,7 @@ from ppdw_sim.description.families import decode
 
 REPO = Path(__file__).resolve().parents[2]
 FIGURES = ("fig4_fitness.png", "fig6_angles.png", "fig7_spectra.png", "fig12_energy_distance.png",
-           "best_walker_filmstrip.png", "robustness.png")  # fmt: skip
+           "best_walker_filmstrip.png", "robustness.png", "convergence.png")  # fmt: skip
 
 
 class _Stop(Exception):
@@ -150,7 +150,27 @@ def test_report_from_tiny_real_run(runs, tmp_path, capsys):
     assert [r[2] for r in t10] == ["56", "3", "12", "29"]
     assert t10[0][-1] == "39.4" and t10[1][5] == "0.48 (fall)"
     # Robustness: one row per completed seed.
-    assert len(t["Robustness of the best walkers"]) == len(completed)
+    rob = t["Robustness of the best walkers"]
+    assert len(rob) == len(completed)
+    # Convergence beside it, from the same episodes: one row per seed (a seed whose stored best did not
+    # complete is a "no" row), dt/2 and other-engine kept as in the robustness table, the rule.
+    conv = t["Convergence: time step and engine"]
+    assert [r[0] for r in conv] == [f"seed {r[0]}" for r in rob] + [
+        f"seed {b['seed']}" for b in bests if b["result"]["terminated"] is not None
+    ]
+    for c, r in zip(conv, rob, strict=False):
+        assert abs(float(c[3].split()[0]) - float(r[2].split()[0])) <= 0.005 + 1e-9  # the re-run distance
+        for cell, rcell in ((c[4], r[3]), (c[5].removesuffix(" (mujoco)"), r[10])):
+            pct, kept = cell.split()[0], rcell.split()[0]
+            if kept != "-":
+                assert abs(float(pct.rstrip("%")) - 100 * float(kept)) <= 1.0, (cell, rcell)
+        ok = [float(x.split()[0]) for x in (r[3], r[10]) if "(" not in x and x != "-"]
+        rule = float(r[2].split()[0]) > 0 and len(ok) == 2 and all(0.70 <= k <= 1.43 for k in ok)
+        if all(abs(k - b) > 0.006 for k in ok for b in (0.70, 1.43)):  # away from the rounding at the edges
+            assert c[6] == ("yes" if rule else "no"), (c, r)
+    assert all(c[6] in ("yes", "no") for c in conv) and all(c[6] == "no" for c in conv[len(rob) :])
+    yes = sum(c[6] == "yes" for c in conv)
+    assert f"**converged: {yes} of {len(bests)} best walkers**" in md
 
 
 def test_report_on_run_in_progress_and_other_experiment(runs, tmp_path):
@@ -182,8 +202,15 @@ def test_report_on_run_in_progress_and_other_experiment(runs, tmp_path):
     assert not (out / "best_walker.gif").exists() and (out / "best_walker.urdf").exists()
     # An active-only run reported on its own: no Table 10 (not a single-actuator run).
     out2 = tmp_path / "active"
-    assert report_cli.main(["--db", str(runs["active"]), "--out", str(out2), "--no-render"]) == 0
+    assert (
+        report_cli.main(
+            ["--db", str(runs["active"]), "--out", str(out2), "--no-render", "--no-convergence-sweep"]
+        )
+        == 0
+    )
     md2 = (out2 / "report.md").read_text()
+    assert "## Convergence: time step and engine" in md2 and "best walkers**" in md2
+    assert not (out2 / "convergence.png").exists() and "`convergence --db DB` adds dt/4 and dt/10" in md2
     assert "Not applicable: this is a `biped_active` run" in md2
     assert not (out2 / "fig12_energy_distance.png").exists() and (out2 / "fig6_angles.png").exists()
 
