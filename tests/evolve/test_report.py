@@ -171,6 +171,10 @@ def test_report_from_tiny_real_run(runs, tmp_path, capsys):
     assert all(c[6] in ("yes", "no") for c in conv) and all(c[6] == "no" for c in conv[len(rob) :])
     yes = sum(c[6] == "yes" for c in conv)
     assert f"**converged: {yes} of {len(bests)} best walkers**" in md
+    every = (out / "convergence.md").read_text()  # the sweep: each walker in each engine at dt..dt/10
+    assert "(convergence.md)" in md and sum(
+        line.startswith("| seed ") for line in every.splitlines()
+    ) == 8 * len(rob)
 
 
 def test_report_on_run_in_progress_and_other_experiment(runs, tmp_path):

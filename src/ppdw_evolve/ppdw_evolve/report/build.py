@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 from ppdw_sim.description.control import Oscillator
+from ppdw_sim.engines import other_engine
 
 from ppdw_evolve.report import convergence as conv
 from ppdw_evolve.report import damper_check, data, exp2, paper, passive_swing, robust_fitness, trials
@@ -261,7 +262,7 @@ def _convergence(run: data.RunData, out: Path, rep: RobustnessReport, opt: Repor
         walkers.append(w)
         known[(w.name, own, 1.0)], known[(w.name, own, conv.HALF)] = r.nominal, r.variants["dt/2"]
         if r.variants[OTHER_ENGINE].get("distance_m") is not None:
-            known[(w.name, conv.other_engine(own), 1.0)] = r.variants[OTHER_ENGINE]
+            known[(w.name, other_engine(own), 1.0)] = r.variants[OTHER_ENGINE]
     if opt.convergence_sweep:
         results = conv.run_study(walkers, conv.DT_FACTORS, workers=opt.workers, known=known)
     else:
@@ -271,14 +272,15 @@ def _convergence(run: data.RunData, out: Path, rep: RobustnessReport, opt: Repor
              conv.summary_table(results, skipped), "",
              f"**{conv.summary_line(results, len(skipped))}**" + (" (a seed whose stored best did not complete "
              "counts as not converged)." if skipped else "."), ""]  # fmt: skip
-    lines += [f"- {wc.walker.name}: {wc.note}" for wc in results if wc.note] + (
-        [""] if any(wc.note for wc in results) else []
-    )
+    notes = [f"- {wc.walker.name}: {wc.note}" for wc in results if wc.note]
+    lines += notes + ([""] if notes else [])
     if opt.convergence_sweep and results:
         conv.write_plot(results, out / "convergence.png")
+        (out / "convergence.md").write_text(f"# Convergence: every episode\n\n{conv.sweep_table(results)}\n")
         lines += [md.image("convergence.png", "convergence"), "",
                   f"Distance vs time step ({', '.join(conv.dt_label(f) for f in conv.DT_FACTORS)}) in every engine; "
-                  "`convergence --db DB` prints every episode (distance, mean speed, termination).", ""]  # fmt: skip
+                  "every episode (distance, mean speed, termination): [convergence.md](convergence.md) "
+                  "(`convergence --db DB` prints the same).", ""]  # fmt: skip
     else:
         lines += [
             "`convergence --db DB` adds dt/4 and dt/10 in every engine (a table of every episode and a plot).",
