@@ -9,12 +9,14 @@ name: bottle_ppdw_quadruped
 description: "Bottle-kit quadruped PPDW (Fig. 13b) with an MG996R torso servo: 6 seeds x 30 generations x 40 genomes, 10 s"
 body: bottle_ppdw_quadruped
 duration_s: 10.0
-physics:
-  timestep_s: 0.01
+physics:                         # the kit's converged physics, as configs/bottle_ppdw.yaml (docs/model.md)
+  mode: converged
+  engine: mujoco
+  timestep_s: 0.002
   gravity_m_s2: 9.8
   friction: 0.6                  # cardboard sole on a wooden floor (assumed; measure: tan of the slip angle)
-  contact_stiffness_n_m: 5000.0  # the paper's ground (section 2.1)
-  contact_damping_n_s_m: 3000.0
+  contact_stiffness_n_m: 5000.0  # kit scale: the ~0.3 kg kit sinks ~0.5 mm into a cardboard sole on wood
+  contact_damping_n_s_m: 50.0    # ~0.6 of critical damping 2 sqrt(K m) = 77 N s/m for the ~0.3 kg kit
   # oscillator_torque_limit_nm / oscillator_speed_limit_rad_s: from the actuator below (stall, no-load)
 actuator:
   model: "TowerPro MG996R"
@@ -56,6 +58,8 @@ ga:
   fitness: mean  # robust fitness (issue 11): the mean over the nominal world and the perturbed ones
 perturbations:  # the real floor, build and servo (docs/running.md); redrawn every generation
   conditions: 2
+  engine: [same, other]  # the second condition in the other engine: no gait of one integrator only
+  timestep_scale: [0.5, 1.0]  # and each at a step between dt/2 and dt
   friction_scale: [0.7, 1.3]  # smooth floor to rubber on carpet, of the modelled 1.0
   contact_stiffness_scale: [0.5, 2.0]  # soft to hard floor
   contact_damping_scale: [0.5, 2.0]

@@ -15,6 +15,7 @@ body: biped_single_actuator
 duration_s: 6.0
 total_mass_kg: 20.0
 physics:
+  mode: paper  # the paper's dt 0.01 s and 20 kg ground (section 2.1): comparable to the paper, not converged (docs/model.md)
   timestep_s: 0.01
   gravity_m_s2: 9.8
   friction: 1.0

@@ -27,13 +27,16 @@ ROBUST_KEYS = {"nominal_fitness", "worst_case_fitness", "mean_fitness", "conditi
 
 
 def robust_dict(fitness: str = "worst_case", generations: int = 3) -> dict:
-    """configs/ppdw_biped_robust.yaml at test size: 2 conditions, 4 genomes, 1 s episodes."""
+    """configs/ppdw_biped_robust.yaml at test size: 2 conditions (with dt and engine axes), 4 genomes, 1 s."""
     d = load_config(REPO / "configs" / "ppdw_biped_robust.yaml").to_dict()
     d.pop("source_path")
     d["duration_s"] = 1.0
     d["ga"].update(seeds=2, generations=generations, population=4, fitness=fitness)
     d["perturbations"]["conditions"] = 2
     d["perturbations"]["push_time_s"] = [0.2, 0.8]
+    # the integrator axes: a finer step drawn per condition, the second condition in the other engine
+    d["perturbations"]["timestep_scale"] = [0.5, 1.0]
+    d["perturbations"]["engine"] = ["same", "other"]
     return d
 
 

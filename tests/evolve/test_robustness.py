@@ -35,7 +35,7 @@ def test_variant_configs_change_one_thing():
     cfg = load_config(REPO / "configs/exp2_single_actuator.yaml")
     base = variant_config(cfg, "nominal")
     expected = {
-        "dt/2": ("timestep_s", 0.005), "friction 0.8": ("friction", 0.8), "friction 1.2": ("friction", 1.2),
+        "dt/2": ("timestep_s", 0.005), "friction x0.8": ("friction", 0.8), "friction x1.2": ("friction", 1.2),
         "stiffness x0.5": ("contact_stiffness_n_m", 2500.0), "stiffness x2": ("contact_stiffness_n_m", 10000.0),
         "uphill 2deg": ("slope_rad", math.radians(2)), "downhill 2deg": ("slope_rad", -math.radians(2)),
         "other engine": ("engine", "mujoco"),

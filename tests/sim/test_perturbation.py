@@ -340,3 +340,50 @@ def test_a_walker_sliding_down_a_frictionless_slope_accelerates_at_g_sin_cos_and
     assert r["distance_m"] == pytest.approx(0.5 * 9.8 * math.sin(s) * math.cos(s) * 2.0**2, rel=0.03)
     flat = evaluate_loci(cfg, loci)
     assert abs(flat["distance_m"]) < 1e-3
+
+
+def test_the_timestep_and_engine_axes_run_the_condition_at_that_step_in_that_engine():
+    from ppdw_sim.engines import other_engine
+
+    cfg = config_from_dict(base(duration_s=1.0))
+    c = Condition(timestep_scale=0.5, engine="other", latency_s=0.02, push_impulse_n_s=1.0, push_time_s=0.3)
+    moved = c.apply(cfg)
+    assert moved.physics.engine == other_engine(cfg.physics.engine) != cfg.physics.engine
+    assert moved.physics.timestep_s == cfg.physics.timestep_s * 0.5
+    assert c.latency_steps(moved.physics.timestep_s) == 4  # 20 ms at 5 ms: latency stays in seconds
+    assert c.push(moved.physics.timestep_s)[0] == 60
+    direct_d = cfg.to_dict()
+    direct_d["physics"].update(engine=moved.physics.engine, timestep_s=moved.physics.timestep_s)
+    direct = config_from_dict(direct_d)
+    spec = decode(direct.body, PPDW_BIPED_WALKER, direct.total_mass_kg)
+    expected = Episode(spec, direct, 4, c.push(0.005)).run().to_dict()
+    assert evaluate_loci(cfg, PPDW_BIPED_WALKER, c) == expected
+    assert evaluate_loci(cfg, PPDW_BIPED_WALKER, c.to_dict()) == expected  # as a sim node gets it
+    assert Condition.from_dict(c.to_dict()) == c
+    assert Condition(engine="same").apply(cfg).physics.engine == cfg.physics.engine
+    assert Condition(engine="mujoco").apply(cfg).physics.engine == "mujoco"
+
+
+def test_conditions_cycle_through_the_engine_list_and_draw_the_timestep_scale():
+    d = base()
+    d["perturbations"] = {"conditions": 3, "timestep_scale": [0.25, 1.0], "engine": ["same", "other"]}
+    cfg = config_from_dict(d)
+    assert config_from_dict(cfg.to_dict()) == cfg
+    conds = draw_conditions(cfg.perturbations, seed=4, generation=2)
+    assert [c.engine for c in conds] == ["same", "other", "same"]
+    assert all(0.25 <= c.timestep_scale <= 1.0 for c in conds) and len({c.timestep_scale for c in conds}) == 3
+    assert conds == draw_conditions(cfg.perturbations, seed=4, generation=2)
+
+
+@pytest.mark.parametrize(
+    "block,needle",
+    [({"engine": "ode"}, "perturbations.engine: expected one of"), ({"engine": []}, "expected 1 to 64 entries"),
+     ({"timestep_scale": 0.01}, "perturbations.timestep_scale: [0.01, 0.01] not within"),
+     ({"timestep_scale": 2.0}, "times physics.timestep_s leaves (0, 0.05] s")],
+)  # fmt: skip
+def test_bad_integrator_axes_are_refused_naming_the_key(block, needle):
+    d = with_physics(base(), timestep_s=0.04)
+    d["perturbations"] = {"conditions": 1, **block}
+    with pytest.raises(ConfigError) as err:
+        config_from_dict(d)
+    assert needle in str(err.value)

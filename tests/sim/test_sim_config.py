@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 from ppdw_sim.description.genome import GENE_TABLES
-from ppdw_sim.experiment.config import BODIES, ConfigError, config_from_dict, load_config
+from ppdw_sim.experiment.config import BODIES, PAPER_PHYSICS, ConfigError, config_from_dict, load_config
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -66,6 +66,17 @@ def test_paper_experiment_configs_use_the_paper_settings(name):
     assert c.termination.stuck_distance_m == 0.005
     assert c.termination.fitness_on_termination == -1.0
     assert 6.0 <= c.duration_s <= 10.0
+
+
+@pytest.mark.parametrize("path", EXPERIMENT_FILES, ids=lambda p: p.name)
+def test_every_config_says_its_physics_mode_truthfully(path):
+    """physics.mode: paper stands for the paper's dt and ground; anything else must say converged."""
+    c = load_config(path)
+    paper = {k: getattr(c.physics, k) for k in PAPER_PHYSICS} == PAPER_PHYSICS
+    assert c.physics.mode == ("paper" if paper else "converged"), c.physics_summary()
+    assert c.physics.mode in c.physics_summary() and c.physics.engine in c.physics_summary()
+    if c.physics.mode == "paper":
+        assert "mode" not in c.to_dict()["physics"]  # the default: stored run configs as before
 
 
 def test_paper_experiment_durations_and_ga_sizes():

@@ -1,7 +1,7 @@
 """``ros2 run ppdw_evolve robustness --db DB``: distance each seed's best walker keeps under perturbed physics.
 
 Usage: ``robustness --db DB [--out FILE] [--seeds ...] [--workers N]``. Perturbations: a halved time
-step, friction 0.8/1.2, ground stiffness x0.5/x2 and a 2-degree slope up and down (see
+step, friction x0.8/x1.2, ground stiffness x0.5/x2 and a 2-degree slope up and down (see
 :mod:`ppdw_evolve.report.robustness`). Prints the table; ``--out`` writes it as Markdown (``.md``) or JSON
 (``.json``). No ROS needed.
 """

@@ -3,7 +3,7 @@
 Perturbations (each alone, everything else as in the run's config):
 
 * ``dt/2``: ``physics.timestep_s`` halved (same episode length, twice the steps);
-* ``friction 0.8`` / ``friction 1.2``: ``physics.friction`` set to 0.8 / 1.2 (the paper's runs use 1.0);
+* ``friction x0.8`` / ``friction x1.2``: ``physics.friction`` times 0.8 / 1.2 (0.8 / 1.2 for the paper's 1.0);
 * ``stiffness x0.5`` / ``stiffness x2``: ``physics.contact_stiffness_n_m`` scaled;
 * ``uphill 2deg`` / ``downhill 2deg``: ``physics.slope_rad`` = +-2 degrees (ground rising/falling along +x);
 * ``other engine``: ``physics.engine`` switched (pybullet <-> mujoco), the cross-engine check of
@@ -40,8 +40,8 @@ log = logging.getLogger(__name__)
 SLOPE_RAD = math.radians(2.0)
 VARIANTS: tuple[tuple[str, str, Any], ...] = (
     ("dt/2", "timestep_s", ("scale", 0.5)),
-    ("friction 0.8", "friction", ("set", 0.8)),
-    ("friction 1.2", "friction", ("set", 1.2)),
+    ("friction x0.8", "friction", ("scale", 0.8)),
+    ("friction x1.2", "friction", ("scale", 1.2)),
     ("stiffness x0.5", "contact_stiffness_n_m", ("scale", 0.5)),
     ("stiffness x2", "contact_stiffness_n_m", ("scale", 2.0)),
     ("uphill 2deg", "slope_rad", ("set", SLOPE_RAD)),

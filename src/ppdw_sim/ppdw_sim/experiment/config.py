@@ -30,6 +30,9 @@ from ppdw_sim.experiment.perturbation import (
 )
 
 ENGINES = ENGINE_NAMES  # the engine registry's names (ppdw_sim.engines)
+PHYSICS_MODES = ("paper", "converged")
+PAPER_PHYSICS = {"timestep_s": 0.01, "contact_stiffness_n_m": 5000.0, "contact_damping_n_s_m": 3000.0}
+"""The paper's section 2.1 numbers that physics.mode: paper stands for."""
 BODIES = (
     "biped",
     "biped_single_actuator",
@@ -63,6 +66,10 @@ class PhysicsConfig:
     solver_iterations: int = 50
     slope_rad: float = 0.0  # ground pitch; positive = uphill in +x (robustness checks)
     engine: str = "pybullet"  # physics engine: pybullet (the default) or mujoco (docs/model.md)
+    # "paper": the paper's own numbers (PAPER_PHYSICS: dt 0.01 s and its 20 kg ground), comparable to
+    # the paper, not converged; "converged": the config's per-family numbers, each with its source
+    # (docs/model.md, Converged physics). A label the reports print; tests hold configs/ to it.
+    mode: str = "paper"
 
 
 @dataclass(frozen=True)
@@ -124,7 +131,17 @@ class ExperimentConfig:
             d["perturbations"] = self.perturbations.to_dict()
         if d["ga"]["fitness"] == "nominal":
             del d["ga"]["fitness"]
+        if d["physics"]["mode"] == "paper":  # the default: a stored run config as before the modes
+            del d["physics"]["mode"]
         return d
+
+    def physics_summary(self) -> str:
+        """One line: the physics mode, engine, time step and ground (for reports)."""
+        p = self.physics
+        return (
+            f"physics: {p.mode} mode, {p.engine}, dt {p.timestep_s:g} s, ground {p.contact_stiffness_n_m:g} N/m / "
+            f"{p.contact_damping_n_s_m:g} N s/m, friction {p.friction:g}"
+        )
 
     def with_overrides(
         self,
@@ -201,6 +218,7 @@ def _check_ranges(c: ExperimentConfig) -> None:
     need(p.oscillator_torque_limit_nm > 0.0, "physics.oscillator_torque_limit_nm must be > 0")
     need(p.solver_iterations >= 1, "physics.solver_iterations must be >= 1")
     need(p.engine in ENGINES, f"physics.engine: {p.engine!r} is not one of {list(ENGINES)}")
+    need(p.mode in PHYSICS_MODES, f"physics.mode: {p.mode!r} is not one of {list(PHYSICS_MODES)}")
     need(abs(p.slope_rad) < 0.5, f"physics.slope_rad: {p.slope_rad} must be within +-0.5")
     t = c.termination
     need(
@@ -226,6 +244,11 @@ def _check_ranges(c: ExperimentConfig) -> None:
         need(
             all(abs(p.slope_rad + math.radians(s)) < 0.5 for s in slope),
             f"perturbations.slope_deg: {list(slope)} plus physics.slope_rad leaves +-0.5 rad",
+        )
+        scale = pert.ranges.get("timestep_scale", (1.0, 1.0))
+        need(
+            all(0.0 < p.timestep_s * s <= 0.05 for s in scale),
+            f"perturbations.timestep_scale: {list(scale)} times physics.timestep_s leaves (0, 0.05] s",
         )
 
 

@@ -13,7 +13,12 @@ value), and ``conditions``, the number of conditions per generation. Kinds (unit
   servo holds the first target, at rest, until the first delayed command arrives);
 * ``push_impulse_n_s`` (N s), ``push_time_s`` (s), ``push_yaw_deg`` (deg, 0 = +x, default
   [-180, 180]): one horizontal impulse on the root link at that time (a push
-  time after the episode's end, or after its termination, never comes).
+  time after the episode's end, or after its termination, never comes);
+* ``timestep_scale`` (1): physics.timestep_s times the value (0.5: the episode at dt/2; latency
+  and push times stay in seconds), so selection sees whether a gait survives a finer step;
+* ``engine`` (not drawn): ``same``, ``other`` (the registry's other engine, ppdw_sim.engines), an
+  engine name, or a list of those that the conditions cycle through (condition i runs in
+  entry i mod n), so selection sees whether a gait survives the other integrator.
 
 :func:`draw_conditions` draws them from ``numpy.random.default_rng(SeedSequence(seed,
 spawn_key=(generation, STREAM)))``, kinds in :data:`KINDS` order, condition after condition: the
@@ -29,6 +34,8 @@ from typing import Any
 
 import numpy as np
 
+from ppdw_sim.engines import ENGINE_NAMES, other_engine  # the registry: names only, no engine import
+
 FITNESS_MODES = ("nominal", "worst_case", "mean")
 STREAM = 0x70657274  # "pert": spawn-key tag, apart from the GA's breeding stream (seed, (generation,))
 KINDS: dict[str, tuple[float, float]] = {
@@ -43,8 +50,12 @@ KINDS: dict[str, tuple[float, float]] = {
     "push_impulse_n_s": (0.0, 1e3),
     "push_time_s": (0.0, 600.0),
     "push_yaw_deg": (-360.0, 360.0),
+    "timestep_scale": (0.05, 2.0),
 }
-"""Every condition kind, in draw order, with the interval its range must lie in."""
+"""Every drawn condition kind, in draw order, with the interval its range must lie in."""
+ENGINE_KEY = "engine"
+ENGINE_CHOICES = ("same", "other")
+"""Besides registered engine names: the run's own engine, the registry's other engine."""
 MAX_CONDITIONS = 64
 
 
@@ -58,10 +69,17 @@ class Perturbations:
 
     conditions: int
     ranges: dict[str, tuple[float, float]]
+    engines: tuple[str, ...] = ()  # the ``engine`` cycle (empty: every condition in the run's engine)
 
     def to_dict(self) -> dict[str, Any]:
-        """The YAML form: ``{"conditions": n, kind: [low, high], ...}`` (round-trips)."""
-        return {"conditions": self.conditions, **{k: [lo, hi] for k, (lo, hi) in self.ranges.items()}}
+        """The YAML form: ``{"conditions": n, kind: [low, high], ..., "engine": ...}`` (round-trips)."""
+        out: dict[str, Any] = {
+            "conditions": self.conditions,
+            **{k: [lo, hi] for k, (lo, hi) in self.ranges.items()},
+        }
+        if self.engines:
+            out[ENGINE_KEY] = self.engines[0] if len(self.engines) == 1 else list(self.engines)
+        return out
 
 
 def _range(key: str, value: Any) -> tuple[float, float]:
@@ -86,17 +104,20 @@ def parse_perturbations(data: Any, where: str = "perturbations") -> Perturbation
     """Validate a ``perturbations:`` mapping; PerturbationError names the offending key."""
     if not isinstance(data, dict):
         raise PerturbationError(f"{where}: expected a mapping, got {type(data).__name__}")
-    unknown = sorted(set(data) - set(KINDS) - {"conditions"})
+    unknown = sorted(set(data) - set(KINDS) - {"conditions", ENGINE_KEY})
     if unknown:
-        raise PerturbationError(f"{where}: unknown key(s) {unknown}; allowed: {['conditions', *KINDS]}")
+        raise PerturbationError(
+            f"{where}: unknown key(s) {unknown}; allowed: {['conditions', *KINDS, ENGINE_KEY]}"
+        )
     n = data.get("conditions")
     if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_CONDITIONS:
         raise PerturbationError(
             f"{where}.conditions: expected an integer in [1, {MAX_CONDITIONS}], got {n!r}"
         )
     ranges = {k: _range(f"{where}.{k}", data[k]) for k in KINDS if k in data}
-    if not ranges:
-        raise PerturbationError(f"{where}: no condition kind given; allowed: {list(KINDS)}")
+    engines = _engines(f"{where}.{ENGINE_KEY}", data[ENGINE_KEY]) if ENGINE_KEY in data else ()
+    if not ranges and not engines:
+        raise PerturbationError(f"{where}: no condition kind given; allowed: {[*KINDS, ENGINE_KEY]}")
     push = ranges.get("push_impulse_n_s", (0.0, 0.0)) != (0.0, 0.0)
     if push and "push_time_s" not in ranges:
         raise PerturbationError(f"{where}.push_time_s: required with push_impulse_n_s")
@@ -105,7 +126,23 @@ def parse_perturbations(data: Any, where: str = "perturbations") -> Perturbation
     for k in ("push_time_s", "push_yaw_deg"):
         if k in ranges and not push:
             raise PerturbationError(f"{where}.{k}: given without a non-zero push_impulse_n_s")
-    return Perturbations(n, {k: ranges[k] for k in KINDS if k in ranges})
+    return Perturbations(n, {k: ranges[k] for k in KINDS if k in ranges}, engines)
+
+
+def _engine_choice(key: str, value: Any) -> str:
+    allowed = [*ENGINE_CHOICES, *ENGINE_NAMES]
+    if not isinstance(value, str) or value not in allowed:
+        raise PerturbationError(f"{key}: expected one of {allowed}, got {value!r}")
+    return value
+
+
+def _engines(key: str, value: Any) -> tuple[str, ...]:
+    """``engine``: one choice or a non-empty list of them (the conditions cycle through it)."""
+    if isinstance(value, list):
+        if not value or len(value) > MAX_CONDITIONS:
+            raise PerturbationError(f"{key}: expected 1 to {MAX_CONDITIONS} entries, got {len(value)}")
+        return tuple(_engine_choice(f"{key}[{i}]", v) for i, v in enumerate(value))
+    return (_engine_choice(key, value),)
 
 
 @dataclass(frozen=True)
@@ -122,8 +159,10 @@ class Condition:
     push_impulse_n_s: float = 0.0
     push_time_s: float = 0.0
     push_yaw_deg: float = 0.0
+    timestep_scale: float = 1.0
+    engine: str = "same"  # ENGINE_CHOICES or a registered engine name
 
-    def to_dict(self) -> dict[str, float]:
+    def to_dict(self) -> dict[str, Any]:
         """JSON-safe: only the kinds that differ from nominal."""
         return {k: v for k, v in dataclasses.asdict(self).items() if v != getattr(NOMINAL, k)}
 
@@ -132,13 +171,23 @@ class Condition:
         """A condition from :meth:`to_dict` (PerturbationError names a bad key)."""
         if not isinstance(data, dict):
             raise PerturbationError(f"condition: expected a mapping, got {type(data).__name__}")
-        unknown = sorted(set(data) - set(KINDS))
+        unknown = sorted(set(data) - set(KINDS) - {ENGINE_KEY})
         if unknown:
-            raise PerturbationError(f"condition: unknown key(s) {unknown}; allowed: {list(KINDS)}")
-        bad = [k for k, v in data.items() if isinstance(v, bool) or not isinstance(v, (int, float))]
+            raise PerturbationError(f"condition: unknown key(s) {unknown}; allowed: {[*KINDS, ENGINE_KEY]}")
+        numbers = {k: v for k, v in data.items() if k != ENGINE_KEY}
+        bad = [k for k, v in numbers.items() if isinstance(v, bool) or not isinstance(v, (int, float))]
         if bad:
             raise PerturbationError(f"condition.{bad[0]}: expected a number, got {data[bad[0]]!r}")
-        return cls(**{k: _range(f"condition.{k}", v)[0] for k, v in data.items()})
+        values: dict[str, Any] = {k: _range(f"condition.{k}", v)[0] for k, v in numbers.items()}
+        if ENGINE_KEY in data:
+            values[ENGINE_KEY] = _engine_choice(f"condition.{ENGINE_KEY}", data[ENGINE_KEY])
+        return cls(**values)
+
+    def engine_for(self, run_engine: str) -> str:
+        """The engine this condition runs in, for a run in ``run_engine``."""
+        if self.engine == "same":
+            return run_engine
+        return other_engine(run_engine) if self.engine == "other" else self.engine
 
     def apply(self, config: Any) -> Any:
         """The ExperimentConfig of this condition: physics and total mass changed (a copy)."""
@@ -150,6 +199,8 @@ class Condition:
             contact_damping_n_s_m=ph.contact_damping_n_s_m * self.contact_damping_scale,
             slope_rad=ph.slope_rad + math.radians(self.slope_deg),
             oscillator_torque_limit_nm=ph.oscillator_torque_limit_nm * self.torque_scale,
+            timestep_s=ph.timestep_s * self.timestep_scale,
+            engine=self.engine_for(ph.engine),
         )
         return dataclasses.replace(
             config, physics=physics, total_mass_kg=config.total_mass_kg * self.mass_scale
@@ -175,8 +226,10 @@ def draw_conditions(spec: Perturbations, seed: int, generation: int) -> list[Con
     """The ``spec.conditions`` conditions of (run seed, generation); deterministic."""
     rng = np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(int(generation), STREAM)))
     out = []
-    for _ in range(spec.conditions):
-        values = {k: float(rng.uniform(lo, hi)) for k, (lo, hi) in spec.ranges.items()}
+    for i in range(spec.conditions):
+        values: dict[str, Any] = {k: float(rng.uniform(lo, hi)) for k, (lo, hi) in spec.ranges.items()}
+        if spec.engines:
+            values[ENGINE_KEY] = spec.engines[i % len(spec.engines)]
         out.append(Condition(**values))
     return out
 
