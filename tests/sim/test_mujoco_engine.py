@@ -205,7 +205,7 @@ def test_mujoco_poses_replayed_in_pybullet_put_every_link_where_mujoco_had_it(bo
         frames.append((world.link_frame_poses(), dict(zip(names, q.tolist(), strict=True))))
 
     Episode(spec, config).run(on_frame=keep, frame_every=20)
-    assert len(frames) == 4
+    assert len(frames) == round(0.6 / (config.physics.timestep_s * 20)) + 1
     bullet = PybulletWorld(spec, config.physics)
     try:
         for poses, angles in frames:
