@@ -7,7 +7,6 @@ are built from the cluster files without SLURM or PBS."""
 
 from __future__ import annotations
 
-import json
 import os
 import shutil
 import signal
@@ -18,81 +17,9 @@ from pathlib import Path
 
 import pytest
 from conftest import REPO, executable
+from dask_cli import TINY, Cluster, content, error_lines, evolve, local_content, make_certs
 from ppdw_evolve.evaluation.jobqueue import ClusterConfigError, job_script, load_cluster_spec, spec_from_dict
 from ppdw_evolve.store.results import ResultsStore
-
-DASK = Path(sys.executable).parent / "dask"
-TINY = ["-p", "config:=configs/demo.yaml", "-p", "seeds:=2", "-p", "population:=6", "-p", "duration_s:=1.5"]
-
-
-def evolve(
-    db: Path, *extra: str, generations: int = 3, timeout: float = 240.0
-) -> subprocess.CompletedProcess:
-    """Run the installed evolve node to completion."""
-    cmd = [str(executable("ppdw_evolve", "evolve")), "--ros-args", *TINY, "-p", f"generations:={generations}",
-           "-p", f"db:={db}", "-p", f"export_dir:={db.parent / 'best'}", *extra]  # fmt: skip
-    return subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=timeout)
-
-
-def content(db: Path) -> dict:
-    with ResultsStore.open_readonly(db) as store:
-        return store.content()
-
-
-class Cluster:
-    """A `dask scheduler` and its `dask worker` processes on 127.0.0.1 (stopped by ``close``)."""
-
-    def __init__(self, tmp: Path) -> None:
-        self.tmp = tmp
-        self.file = tmp / "scheduler.json"
-        self.procs: list[subprocess.Popen] = []
-        self.scheduler = self._start(["scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
-                                      "--scheduler-file", str(self.file)], "scheduler")  # fmt: skip
-        deadline = time.monotonic() + 60
-        while not self.file.exists() or not self.file.read_text().strip():
-            if time.monotonic() > deadline or self.scheduler.poll() is not None:
-                raise RuntimeError(f"dask scheduler did not start: {self.log('scheduler')}")
-            time.sleep(0.1)
-        self.address = json.loads(self.file.read_text())["address"]
-        self.workers: list[subprocess.Popen] = []
-
-    def _start(self, args: list[str], name: str, env: dict | None = None) -> subprocess.Popen:
-        out = open(self.tmp / f"{name}.log", "w")  # noqa: SIM115 - closed with the process
-        proc = subprocess.Popen([str(DASK), *args], stdout=out, stderr=subprocess.STDOUT, cwd=REPO,
-                                env=env or dict(os.environ), start_new_session=True)  # fmt: skip
-        self.procs.append(proc)
-        return proc
-
-    def log(self, name: str) -> str:
-        return (self.tmp / f"{name}.log").read_text()[-3000:]
-
-    def add_worker(self, name: str, nanny: bool = True, pythonpath: str | None = None) -> subprocess.Popen:
-        """One single-threaded worker process (``--no-nanny``: SIGKILL ends it for good)."""
-        env = dict(os.environ)
-        if pythonpath:
-            env["PYTHONPATH"] = os.pathsep.join([pythonpath, env.get("PYTHONPATH", "")])
-        args = ["worker", "--scheduler-file", str(self.file), "--nthreads", "1", "--no-dashboard",
-                "--host", "127.0.0.1", "--name", name, "--nanny" if nanny else "--no-nanny"]  # fmt: skip
-        proc = self._start(args, name, env)
-        self.workers.append(proc)
-        return proc
-
-    def wait_workers(self, n: int) -> None:
-        from distributed import Client
-
-        with Client(self.address, timeout="30s") as client:
-            client.wait_for_workers(n, timeout=120)
-
-    def close(self) -> None:
-        for p in reversed(self.procs):
-            if p.poll() is None:
-                os.killpg(p.pid, signal.SIGTERM)
-        for p in self.procs:
-            try:
-                p.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                os.killpg(p.pid, signal.SIGKILL)
-                p.wait()
 
 
 @pytest.fixture
@@ -105,14 +32,7 @@ def cluster(tmp_path):
 @pytest.fixture(scope="module")
 def local_reference(tmp_path_factory) -> dict:
     """The local backend's databases (3 and 8 generations), one seed at a time: what dask must equal."""
-    out = {}
-    for gens in (3, 8):
-        db = tmp_path_factory.mktemp(f"local{gens}") / "run.sqlite"
-        proc = evolve(db, "-p", "backend:=local", "-p", "workers:=2", "-p", "concurrent_seeds:=1",
-                      generations=gens)  # fmt: skip
-        assert proc.returncode == 0, proc.stderr + proc.stdout
-        out[gens] = content(db)
-    return out
+    return {gens: local_content(gens, tmp_path_factory) for gens in (3, 8)}
 
 
 @pytest.mark.timeout(400)
@@ -124,6 +44,7 @@ def test_evolve_on_a_cli_started_cluster_equals_local(cluster, tmp_path, local_r
     proc = evolve(db, "-p", "backend:=dask", "-p", f"scheduler_address:={cluster.address}")
     assert proc.returncode == 0, proc.stderr + proc.stdout
     assert "dask" in proc.stdout and "workers: 1" not in proc.stdout  # its summary
+    assert "plain TCP" not in proc.stderr  # a loopback scheduler: no warning (only this machine reaches it)
     assert content(db) == local_reference[3]
 
 
@@ -167,7 +88,7 @@ def test_an_unreachable_scheduler_is_one_clear_line_and_nothing_written(tmp_path
     db = tmp_path / "never.sqlite"
     proc = evolve(db, "-p", "backend:=dask", "-p", f"scheduler_address:=tcp://127.0.0.1:{port}", timeout=90)
     assert proc.returncode == 2, proc.stderr + proc.stdout
-    lines = [ln for ln in proc.stderr.splitlines() if ln.strip() and not ln.startswith("pybullet build time")]
+    lines = error_lines(proc.stderr)
     assert len(lines) == 1, proc.stderr  # (pybullet prints its banner when imported)
     assert f"cannot reach the scheduler at tcp://127.0.0.1:{port}" in lines[0]
     assert not db.exists() and not (tmp_path / "best").exists()
@@ -229,7 +150,7 @@ def test_cluster_jobs_cli_submits_the_script_jobs_times(tmp_path):
     jobs = sorted(tmp_path.glob("job_*.sh"))
     assert len(jobs) == 3 and "tcp://l:1" in jobs[0].read_text()
     bad = subprocess.run([*cli[:-1], "127.0.0.1:1"], capture_output=True, text=True, timeout=60)
-    assert bad.returncode == 2 and "--scheduler must be tcp://HOST:PORT" in bad.stderr
+    assert bad.returncode == 2 and "--scheduler must be tls://HOST:PORT" in bad.stderr
 
 
 @pytest.mark.parametrize(
@@ -271,9 +192,13 @@ exit 0
 
 
 @pytest.mark.timeout(400)
-def test_evolve_with_a_slurm_cluster_file_submits_workers_and_equals_local(tmp_path, local_reference):
+@pytest.mark.parametrize("credentials", ["temporary", "files"])
+def test_evolve_with_a_slurm_cluster_file_submits_workers_and_equals_local(
+    tmp_path, local_reference, credentials
+):
     """`cluster:=FILE` end to end without SLURM: a fake `sbatch` runs each job script on this
-    machine, the workers join the scheduler inside the evolve process, `scancel` stops them."""
+    machine, the workers join the scheduler inside the evolve process over TLS (temporary
+    credentials, or the tls_* files given), `scancel` stops them."""
     fake = tmp_path / "bin"
     fake.mkdir()
     for name, text in (("sbatch", FAKE_SBATCH), ("scancel", FAKE_SCANCEL)):
@@ -282,20 +207,32 @@ def test_evolve_with_a_slurm_cluster_file_submits_workers_and_equals_local(tmp_p
     cfg = tmp_path / "slurm.yaml"
     cfg.write_text(
         "cluster: slurm\ncores: 1\nmemory: 2GB\nwalltime: '00:30:00'\nqueue: test\njobs: 2\n"
-        f"interface: lo\npython: {sys.executable}\n"
+        f"interface: lo\npython: {sys.executable}\nshared_temp_directory: {tmp_path / 'shared'}\n"
     )
     env = {**os.environ, "PATH": f"{fake}{os.pathsep}{os.environ['PATH']}"}
     db = tmp_path / "slurm.sqlite"
     cmd = [str(executable("ppdw_evolve", "evolve")), "--ros-args", *TINY, "-p", "generations:=3",
            "-p", f"db:={db}", "-p", f"export_dir:={tmp_path / 'best'}", "-p", "backend:=dask",
            "-p", f"cluster:={cfg}"]  # fmt: skip
+    certs = make_certs(tmp_path / "tls") if credentials == "files" else None
+    if certs:
+        cmd += certs.parameters()
     try:
         proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=300, env=env)
         assert proc.returncode == 0, proc.stderr[-3000:] + proc.stdout[-2000:]
         assert content(db) == local_reference[3]
         jobs = (tmp_path / "jobs").read_text().split()
         assert len(jobs) == 2, jobs
-        assert all("distributed.cli.dask_worker" in p.read_text() for p in tmp_path.glob("job_*.sh"))
+        scripts = [p.read_text() for p in tmp_path.glob("job_*.sh")]
+        assert len(scripts) == 2 and all("distributed.cli.dask_worker tls://" in s for s in scripts)
+        worker = next(ln for ln in scripts[0].splitlines() if "distributed.cli.dask_worker" in ln)
+        assert "--protocol tls://" in worker
+        if certs:  # the files given
+            assert f"--tls-ca-file {certs.ca} --tls-cert {certs.cert} --tls-key {certs.key}" in worker
+        else:  # temporary credentials: the workers read their copy from the shared folder
+            assert f"--tls-ca-file {tmp_path / 'shared'}/.ppdw-tls-" in worker
+            assert "--tls-cert" in worker and "--tls-key" in worker
+        assert list((tmp_path / "shared").iterdir()) == []  # removed when evolve ended
     finally:
         for pid in (tmp_path / "jobs").read_text().split() if (tmp_path / "jobs").exists() else []:
             try:

@@ -15,6 +15,7 @@ import importlib.metadata
 import inspect
 import json
 import logging
+import ssl
 from pathlib import Path
 from typing import Any
 
@@ -103,17 +104,32 @@ def check_workers(client: Any, fn: Any, config: Any, expected: str) -> str | Non
     return f"dask: refused {len(bad)} of {len(found)} workers: " + "; ".join(bad)
 
 
-def connect(address: str, timeout_s: float) -> Any:
-    """A ``distributed.Client`` on the scheduler at ``address``; EvaluationError within ``timeout_s``."""
+def connect(address: str, timeout_s: float, security: Any = None) -> Any:
+    """A ``distributed.Client`` on the scheduler at ``address`` (with ``security``, a
+    ``distributed.security.Security``, for tls://); EvaluationError within ``timeout_s``."""
     from distributed import Client
 
     from ppdw_evolve.evaluation.base import EvaluationError
 
     try:
-        return Client(address, timeout=f"{timeout_s}s")
-    except (OSError, TimeoutError, ValueError) as exc:
+        return Client(address, timeout=f"{timeout_s}s", security=security)
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
         reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        if _tls_refused(exc):
+            raise EvaluationError(
+                f"dask: the TLS handshake with the scheduler at {address} failed ({reason}); tls_ca_file must be "
+                "the CA that signed the scheduler's certificate, and tls_cert_file/tls_key_file a certificate "
+                "that CA signed"
+            ) from None
         raise EvaluationError(
             f"dask: cannot reach the scheduler at {address} within {timeout_s:.0f} s ({reason}); "
-            "is `dask scheduler` running there, and is the address tcp://HOST:PORT?"
+            "is `dask scheduler` running there, and is the address tcp://HOST:PORT "
+            "(tls://HOST:PORT with the tls_* files for a TLS scheduler)?"
         ) from None
+
+
+def _tls_refused(exc: BaseException) -> bool:
+    """Whether a connection error is a refused TLS handshake (certificates), not an absent scheduler."""
+    from distributed.comm.core import FatalCommClosedError
+
+    return isinstance(exc, (FatalCommClosedError, ssl.SSLError)) or "SSL" in str(exc)

@@ -24,6 +24,7 @@ from ppdw_evolve.evaluation.base import (
     genome_lists,
 )
 from ppdw_evolve.evaluation.batch import Batch, FutureTracker
+from ppdw_evolve.evaluation.tls import plain_tcp_warning
 
 log = logging.getLogger(__name__)
 
@@ -33,7 +34,12 @@ JOBQUEUE_WAIT_S = 6 * 3600.0
 
 class DaskEvaluator(Evaluator):
     """``distributed`` tasks, one per genome, on an embedded LocalCluster, ``scheduler_address``, or a
-    batch-queue cluster (``cluster``: a :class:`~ppdw_evolve.evaluation.cluster.ClusterSpec`).
+    batch-queue cluster (``cluster``: a :class:`~ppdw_evolve.evaluation.jobqueue.ClusterSpec`).
+
+    ``security`` (a ``distributed.security.Security``) is the client's TLS for a tls://
+    ``scheduler_address``; with ``cluster``, the scheduler's and its workers' (None: temporary
+    credentials, :func:`~ppdw_evolve.evaluation.tls.temporary_security`). A plain tcp://
+    scheduler on another host gets a one-line warning (:func:`~ppdw_evolve.evaluation.tls.plain_tcp_warning`).
 
     Every task first checks that its worker runs the same code and config as this process
     (:func:`~ppdw_evolve.evaluation.cluster.code_fingerprint`); ``warm_up`` checks every connected
@@ -48,6 +54,7 @@ class DaskEvaluator(Evaluator):
         scheduler_address: str | None = None,
         *,
         cluster: Any = None,
+        security: Any = None,
         connect_timeout_s: float = 10.0,
         workers_timeout_s: float = 120.0,
     ) -> None:
@@ -65,12 +72,15 @@ class DaskEvaluator(Evaluator):
         self._min_workers: int | None = None
         self._fingerprint = clusters.code_fingerprint(self.eval_fn, config)
         if scheduler_address:
-            self._client = clusters.connect(scheduler_address, connect_timeout_s)
+            self._client = clusters.connect(scheduler_address, connect_timeout_s, security)
+            warning = plain_tcp_warning(scheduler_address)
+            if warning:
+                log.warning("%s", warning)
             self.workers = max(1, len(self._client.scheduler_info(n_workers=-1).get("workers", {})))
         elif cluster is not None:
             from ppdw_evolve.evaluation.jobqueue import start_jobqueue_cluster
 
-            self._cluster = start_jobqueue_cluster(cluster)
+            self._cluster = start_jobqueue_cluster(cluster, security)
             self._client = Client(self._cluster)
             self.workers = int(cluster.jobs * cluster.processes)
             self._min_workers = 1  # start with the first job; the others join as the queue runs them

@@ -5,7 +5,16 @@ job looks: ``cluster`` (slurm | pbs), ``cores`` (= worker processes per job, one
 episode is one core), ``memory``, ``walltime``, ``queue``, ``jobs`` (how many to submit), and
 optionally ``account``, ``job_script_prologue`` (shell lines run before the worker: activate the
 venv, source the workspace), ``job_extra_directives``, ``log_directory``, ``interface``, ``python``
-(the worker's interpreter, default ``python`` of the activated venv).
+(the worker's interpreter, default ``python`` of the activated venv), ``shared_temp_directory``
+(where the workers read temporary TLS credentials, default the current directory: it must be on a
+filesystem the compute nodes see).
+
+TLS: workers always join over tls://. With the scheduler in the evolve process the credentials are
+temporary by default (``Security.temporary()``: a new self-signed certificate in memory, its
+worker copy written 0600 into a fresh 0700 folder in ``shared_temp_directory`` for the jobs to read,
+removed when the cluster closes), or the files given (:class:`~ppdw_evolve.evaluation.tls.TlsFiles`).
+Job scripts for a running scheduler carry the files given (``--tls-ca-file``, ``--tls-cert``,
+``--tls-key``).
 
 Two ways to use it: the evolve process hosts the scheduler and submits the jobs itself
 (:func:`start_jobqueue_cluster`, ``evolve -p cluster:=FILE``), or a long-lived ``dask scheduler``
@@ -15,6 +24,9 @@ CLI), and evolve connects with ``scheduler_address``.
 
 from __future__ import annotations
 
+import shutil
+import tempfile
+import weakref
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
@@ -45,6 +57,8 @@ class ClusterSpec:
     interface: str = ""
     python: str = "python"
     """The worker's interpreter on the compute node (after the prologue activated the venv)."""
+    shared_temp_directory: str = ""
+    """Where temporary TLS credentials go for the workers to read (shared filesystem); "" = cwd."""
 
     @property
     def processes(self) -> int:
@@ -96,7 +110,16 @@ def spec_from_dict(data: dict, where: str = "cluster") -> ClusterSpec:
         value = data.get(key, 1)
         if not isinstance(value, int) or isinstance(value, bool) or value < 1:
             raise ClusterConfigError(f"{where}: {key} must be an integer >= 1, got {value!r}")
-    for key in ("memory", "walltime", "queue", "account", "log_directory", "interface", "python"):
+    for key in (
+        "memory",
+        "walltime",
+        "queue",
+        "account",
+        "log_directory",
+        "interface",
+        "python",
+        "shared_temp_directory",
+    ):
         if key in data and not isinstance(data[key], str):
             raise ClusterConfigError(f"{where}: {key} must be a string, got {data[key]!r}")
     for key in ("job_script_prologue", "job_extra_directives"):
@@ -116,10 +139,12 @@ def _classes(kind: str) -> tuple[type, type]:
     return PBSJob, PBSCluster
 
 
-def job_script(spec: ClusterSpec, scheduler_address: str) -> str:
-    """The batch script of one job of workers joining the scheduler at ``scheduler_address``."""
+def job_script(spec: ClusterSpec, scheduler_address: str, security: Any = None) -> str:
+    """The batch script of one job of workers joining the scheduler at ``scheduler_address``
+    (with ``security``, a file-based ``Security``: over TLS, presenting its worker certificate)."""
     job_cls, _ = _classes(spec.cluster)
-    return job_cls(scheduler=scheduler_address, name="ppdw-worker", **spec.job_kwargs()).job_script()
+    tls = {"security": security, "protocol": "tls://"} if security is not None else {}
+    return job_cls(scheduler=scheduler_address, name="ppdw-worker", **tls, **spec.job_kwargs()).job_script()
 
 
 def submit_command(spec: ClusterSpec) -> str:
@@ -128,11 +153,47 @@ def submit_command(spec: ClusterSpec) -> str:
     return job_cls.submit_command
 
 
-def start_jobqueue_cluster(spec: ClusterSpec) -> Any:
-    """A dask-jobqueue cluster (its scheduler in this process) scaled to ``spec.jobs`` jobs."""
+def jobqueue_cluster(spec: ClusterSpec, security: Any = None) -> Any:
+    """A dask-jobqueue cluster, its scheduler in this process, TLS only, no job submitted yet.
+
+    ``security`` None: temporary credentials (see the module docstring)."""
+    from ppdw_evolve.evaluation.tls import temporary_security
+
     _, cluster_cls = _classes(spec.cluster)
-    cluster = cluster_cls(
-        scheduler_options={"dashboard": False, "dashboard_address": ":0"}, **spec.job_kwargs()
-    )
+    if security is None:
+        security = temporary_security()
+    base = Path(spec.shared_temp_directory or ".").expanduser().resolve()
+    try:
+        base.mkdir(parents=True, exist_ok=True)
+        shared = tempfile.mkdtemp(prefix=".ppdw-tls-", dir=base)  # mode 0700
+    except OSError as exc:
+        raise ClusterConfigError(f"shared_temp_directory {base}: {exc}") from None
+    try:
+        cluster = cluster_cls(
+            scheduler_options={"dashboard": False, "dashboard_address": ":0"}, security=security,
+            protocol="tls://", shared_temp_directory=shared, **spec.job_kwargs(),
+        )  # fmt: skip
+    except BaseException:
+        shutil.rmtree(shared, ignore_errors=True)
+        raise
+    # dask-jobqueue keeps the worker copies open as NamedTemporaryFile attributes (_job_<key>)
+    handles = [v for k, v in vars(cluster).items() if k.startswith("_job_") and hasattr(v, "close")]
+    weakref.finalize(cluster, _remove_credentials, shared, handles)  # when collected, or at exit
+    return cluster
+
+
+def _remove_credentials(folder: str, handles: list) -> None:
+    """Delete the temporary credentials written for the workers, then their folder."""
+    for handle in handles:
+        try:
+            handle.close()  # a NamedTemporaryFile: deletes its file
+        except OSError:
+            pass
+    shutil.rmtree(folder, ignore_errors=True)
+
+
+def start_jobqueue_cluster(spec: ClusterSpec, security: Any = None) -> Any:
+    """:func:`jobqueue_cluster` scaled to ``spec.jobs`` jobs (submitted)."""
+    cluster = jobqueue_cluster(spec, security)
     cluster.scale(jobs=spec.jobs)
     return cluster

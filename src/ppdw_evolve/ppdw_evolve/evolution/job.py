@@ -16,6 +16,7 @@ import yaml
 from ppdw_sim.config import ConfigError, ExperimentConfig, load_config
 
 from ppdw_evolve.evaluation.base import EvaluationError, Evaluator
+from ppdw_evolve.evaluation.tls import ROLES, TlsError, TlsFiles, check_address
 from ppdw_evolve.evolution.progress import format_progress
 from ppdw_evolve.evolution.run import generation_record, run_evolution
 from ppdw_evolve.store.export import export_best
@@ -54,6 +55,36 @@ class JobSettings:
     record_all_episodes: bool = False
     live_port: int = 0
     """Foxglove WebSocket live view on 127.0.0.1:live_port; 0 = off."""
+    tls_ca_file: str = ""
+    """dask over TLS: the CA certificate (PEM) of a tls:// scheduler_address or of a cluster file's jobs."""
+    tls_cert_file: str = ""
+    """dask over TLS: a certificate the CA signed (PEM)."""
+    tls_key_file: str = ""
+    """dask over TLS: the certificate's private key (PEM, mode 0600); empty = appended to tls_cert_file."""
+
+
+def check_settings(s: JobSettings) -> TlsFiles | None:
+    """What no single parameter shows (JobError, one line): the backend's options go together, a
+    tls:// address has certificate files that load. Returns the TLS files (None: none given)."""
+    if s.scheduler_address and s.cluster:
+        raise JobError("give scheduler_address or cluster, not both")
+    try:
+        files = TlsFiles.from_parameters(s.tls_ca_file, s.tls_cert_file, s.tls_key_file)
+        if s.backend != "dask" and (s.scheduler_address or s.cluster or files):
+            raise JobError(
+                f"scheduler_address, cluster and tls_* files need backend:=dask (backend is {s.backend!r})"
+            )
+        if s.scheduler_address:
+            check_address(s.scheduler_address, files)
+        elif files is not None and not s.cluster:
+            raise JobError("tls_ca_file/tls_cert_file/tls_key_file are for a tls:// scheduler_address or a "
+                           "cluster file (the embedded LocalCluster stays on this machine)")  # fmt: skip
+        if files is not None:
+            files.check()
+            files = files.absolute()
+    except TlsError as exc:
+        raise JobError(str(exc)) from None
+    return files
 
 
 def effective_config(s: JobSettings) -> ExperimentConfig:
@@ -127,18 +158,21 @@ class EvolveJob:
             return LocalEvaluator(self.config, workers=s.workers)
         if s.backend == "dask":
             from ppdw_evolve.evaluation.dask_backend import DaskEvaluator
+            from ppdw_evolve.evaluation.jobqueue import ClusterConfigError, load_cluster_spec
 
             spec = None
             if s.cluster:
-                from ppdw_evolve.evaluation.jobqueue import ClusterConfigError, load_cluster_spec
-
                 try:
                     spec = load_cluster_spec(s.cluster)
                 except ClusterConfigError as exc:
                     raise JobError(str(exc)) from None
-            return DaskEvaluator(
-                self.config, workers=s.workers, scheduler_address=s.scheduler_address or None, cluster=spec
-            )
+            files = check_settings(s)
+            security = None if files is None else files.security(ROLES if spec is not None else ("client",))
+            try:
+                return DaskEvaluator(self.config, workers=s.workers, scheduler_address=s.scheduler_address or None,
+                                     cluster=spec, security=security)  # fmt: skip
+            except (TlsError, ClusterConfigError) as exc:
+                raise JobError(str(exc)) from None
         raise JobError(f"unknown backend {s.backend!r}")
 
     def _progress(self, info) -> None:
@@ -234,12 +268,7 @@ class EvolveJob:
         """Evolve every seed; returns where the results are and the best fitness per seed."""
         if self.s.record:
             self._check_log_folder()
-        if self.s.scheduler_address and self.s.cluster:
-            raise JobError("give scheduler_address or cluster, not both")
-        if self.s.backend != "dask" and (self.s.scheduler_address or self.s.cluster):
-            raise JobError(
-                f"scheduler_address and cluster need backend:=dask (backend is {self.s.backend!r})"
-            )
+        check_settings(self.s)
         started = time.perf_counter()
         if self.s.live_port:
             self._start_live()

@@ -27,9 +27,11 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayout
 
-from ppdw_evolve.evolution.job import EvolveJob, JobError, JobSettings
+from ppdw_evolve.evaluation.tls import SCHEMES
+from ppdw_evolve.evolution.job import EvolveJob, JobError, JobSettings, check_settings
 
 BACKENDS = ("ros", "local", "dask")
+TLS_FILES = ("tls_ca_file", "tls_cert_file", "tls_key_file")
 INTERRUPTED = "evolve: interrupted: the last committed generation is kept; resume with resume:=true"
 
 
@@ -44,7 +46,20 @@ class EvolveNode(Node):
         self.declare_parameter("workers", os.cpu_count() or 1, d(description="sim nodes / processes"))
         self.declare_parameter("db", "", d(description="SQLite file; default results/<config name>.sqlite"))
         self.declare_parameter("resume", False, d(description="continue the run in db"))
-        self.declare_parameter("scheduler_address", "", d(description="Dask scheduler; empty = LocalCluster"))
+        self.declare_parameter(
+            "scheduler_address",
+            "",
+            d(description="Dask scheduler tls://HOST:PORT (or tcp://); empty = LocalCluster"),
+        )
+        self.declare_parameter("tls_ca_file", "", d(description="dask TLS: the CA certificate (PEM)"))
+        self.declare_parameter(
+            "tls_cert_file", "", d(description="dask TLS: a certificate the CA signed (PEM)")
+        )
+        self.declare_parameter(
+            "tls_key_file",
+            "",
+            d(description="dask TLS: the certificate's key (PEM, 0600); empty = in tls_cert_file"),
+        )
         self.declare_parameter(
             "cluster", "", d(description="dask: cluster file (slurm | pbs via dask-jobqueue); empty = none")
         )
@@ -90,7 +105,9 @@ class EvolveNode(Node):
             problem = validate_parameter(name, value)
             if problem:
                 raise JobError(problem)
-        return JobSettings(**g)
+        settings = JobSettings(**g)
+        check_settings(settings)  # what no single parameter shows (tls:// needs the files, ...)
+        return settings
 
     def publish_progress(self, info, line: str) -> None:
         """One DiagnosticStatus per generation."""
@@ -149,8 +166,13 @@ def validate_parameter(name: str, value) -> str | None:
         "cluster",
         "export_dir",
         "record_dir",
+        *TLS_FILES,
     ) and not isinstance(value, str):
         return f"{name} must be a string"
+    if name in TLS_FILES and value and not os.path.isfile(value):
+        return f"{name}: no such file: {value}"
+    if name == "scheduler_address" and value and not value.startswith(SCHEMES):
+        return f"scheduler_address must be tls://HOST:PORT (or tcp://HOST:PORT), got {value!r}"
     if name in ("resume", "record", "record_all_episodes") and not isinstance(value, bool):
         return f"{name} must be true or false"
     return None
