@@ -167,6 +167,7 @@ def test_plain_tcp_to_another_host_is_warned_about_loopback_is_not():
     line = plain_tcp_warning("tcp://10.1.2.3:8786")
     assert line and "\n" not in line and "anyone who can reach that port can run code" in line
     assert "use tls://" in line
+    assert plain_tcp_warning("tcp://login1:8786")  # a name: not looked up, warned about
     for quiet in ("tcp://127.0.0.1:8786", "tcp://localhost:8786", "tcp://[::1]:8786", "tls://10.1.2.3:8786"):
         assert plain_tcp_warning(quiet) is None, quiet
 

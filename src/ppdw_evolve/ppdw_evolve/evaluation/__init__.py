@@ -11,6 +11,7 @@ whatever the backend or worker count.
 * ``batch``: batches of genomes in flight (``Evaluator.submit`` / ``wait_first``).
 * ``cluster``: Dask scheduler connection and the per-worker code/config fingerprint check.
 * ``jobqueue``: cluster files and SLURM / PBS workers through dask-jobqueue.
+* ``tls``: TLS certificate files for the ``dask`` backend, their checks, the plain-TCP warning.
 
 May import: ``ppdw_sim`` (the evaluation function) and ROS message/client libraries; no other
 subpackage of ppdw_evolve.

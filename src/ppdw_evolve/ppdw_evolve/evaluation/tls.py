@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import ipaddress
 import os
-import socket
 import ssl
 import stat
 from dataclasses import dataclass, replace
@@ -125,17 +124,16 @@ def check_address(address: str, files: TlsFiles | None) -> None:
 
 
 def is_loopback(host: str) -> bool:
-    """Whether ``host`` (an IP or a name) is this machine only (127.0.0.0/8, ::1)."""
-    host = host.strip("[]")
+    """Whether ``host`` is this machine only: a loopback IP (127.0.0.0/8, ::1) or ``localhost``.
+
+    Other names count as not loopback, unresolved (no DNS query just for a warning)."""
+    host = host.strip("[]").rstrip(".").lower()
+    if host == "localhost" or host.endswith(".localhost"):
+        return True
     try:
         return ipaddress.ip_address(host).is_loopback
     except ValueError:
-        pass
-    try:
-        infos = socket.getaddrinfo(host, None)
-    except OSError:
         return False
-    return bool(infos) and all(ipaddress.ip_address(i[4][0]).is_loopback for i in infos)
 
 
 def plain_tcp_warning(address: str) -> str | None:
