@@ -232,7 +232,8 @@ def test_evolve_with_a_slurm_cluster_file_submits_workers_and_equals_local(
         else:  # temporary credentials: the workers read their copy from the shared folder
             assert f"--tls-ca-file {tmp_path / 'shared'}/.ppdw-tls-" in worker
             assert "--tls-cert" in worker and "--tls-key" in worker
-        assert list((tmp_path / "shared").iterdir()) == []  # removed when evolve ended
+        shared = tmp_path / "shared"  # temporary copies: removed when evolve ended; files: none made
+        assert (list(shared.iterdir()) == []) if not certs else not shared.exists()
     finally:
         for pid in (tmp_path / "jobs").read_text().split() if (tmp_path / "jobs").exists() else []:
             try:

@@ -210,6 +210,7 @@ def test_jobqueue_workers_use_the_given_files(tmp_path, certs):
         worker = worker_line(cluster.job_script())
         for flag, path in (("--tls-ca-file", certs.ca), ("--tls-cert", certs.cert), ("--tls-key", certs.key)):
             assert f"{flag} {path}" in worker, worker
+        assert list(tmp_path.iterdir()) == []  # no temporary copies
     finally:
         cluster.close()
 

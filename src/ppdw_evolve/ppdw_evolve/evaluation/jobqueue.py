@@ -160,8 +160,12 @@ def jobqueue_cluster(spec: ClusterSpec, security: Any = None) -> Any:
     from ppdw_evolve.evaluation.tls import temporary_security
 
     _, cluster_cls = _classes(spec.cluster)
-    if security is None:
-        security = temporary_security()
+    if security is not None:  # files: the job scripts name them
+        return cluster_cls(
+            scheduler_options={"dashboard": False, "dashboard_address": ":0"}, security=security,
+            protocol="tls://", **spec.job_kwargs(),
+        )  # fmt: skip
+    security = temporary_security()
     base = Path(spec.shared_temp_directory or ".").expanduser().resolve()
     try:
         base.mkdir(parents=True, exist_ok=True)
