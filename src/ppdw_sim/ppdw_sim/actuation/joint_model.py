@@ -25,6 +25,16 @@ the previous step: L = I (dq_n - dq_{n-1}) / h - (torque applied by the joint mo
 steady state this estimate is exact whatever I is, so static deflections (q = L / k) and creep
 speeds (L / c) are exact; I only shapes transients.
 
+The probe damper (``physics.compliant_damper: probe``) replaces that previous-step estimate by a
+measurement: the engine steps the world once with the compliant joints' dampers (and the stiff
+joints' springs) off and everything else as usual, reads each joint's free velocity v_free, puts
+the world back, and :meth:`CompliantJoints.implicit_commands` solves the spring-damper implicitly
+from it with the joint's measured response s (its velocity change per N m of its own torque over
+the step, h / I for a free joint; the engine measures it in the walker, constraints included):
+v+ = (v_free - s k' q) / (1 + s d) with d = c (+ h k, k' = k where stiff). A joint driven
+through the body (a swinging thigh, a servo, the ground) then gets c v+, not the cap of its own
+previous motion.
+
 This module is pure Python (no pybullet): the episode loop and the ``joint_response`` tool both
 call :meth:`CompliantJoints.commands` (one code path).
 """
@@ -35,9 +45,13 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
 from ppdw_sim.description.control import Compliance
 
 STIFF_OMEGA_DT = 0.5  # omega h above this: the spring is treated as stiff (implicit), see module doc
+PROBE_SHARE = 0.2  # probe damper: test torque / a free joint's implicit damper force (probe_torques)
+MIN_PROBE_NM = 0.1  # ... and at least this (N m)
 
 
 @dataclass(frozen=True)
@@ -86,6 +100,7 @@ class CompliantJoints:
              1.0 / (i + h * j.viscosity + h * h * j.elasticity))
             for j, i, r in zip(joints, inertia_kg_m2, self.regimes, strict=True)
         ]  # fmt: skip
+        self.free_response = [h / float(i) for i in inertia_kg_m2]  # s of a free joint (rad/s per N m)
         self._v_prev: list[float] | None = None
         self._tau_prev = [0.0] * len(joints)  # explicit torque applied at the previous step (N m)
 
@@ -118,3 +133,49 @@ class CompliantJoints:
         self._v_prev = list(velocity_rad_s)
         self._tau_prev = torques
         return torques, targets, limits
+
+    def spring_torques(self, angle_rad: Sequence[float]) -> list[float]:
+        """The explicit spring torques (N m) of a step: -k q where the step resolves the spring, 0 where
+        it is stiff (the motor of :meth:`implicit_commands` carries a stiff spring)."""
+        return [0.0 if p[3] else -p[0] * q for p, q in zip(self._params, angle_rad, strict=True)]
+
+    def probe_torques(self, angle_rad: Sequence[float], free_velocity_rad_s: Sequence[float]) -> list[float]:
+        """Test torques (N m) for measuring the joints' response: PROBE_SHARE of the force
+        :meth:`implicit_commands` gives a free joint (I from the mass matrix), at least MIN_PROBE_NM,
+        opposing v_free: small, so that the contacts and servos keep their state."""
+        limits = self.implicit_commands(angle_rad, free_velocity_rad_s)[2]
+        return [
+            -math.copysign(max(PROBE_SHARE * f, MIN_PROBE_NM), v)
+            for f, v in zip(limits, free_velocity_rad_s, strict=True)
+        ]
+
+    def implicit_commands(
+        self,
+        angle_rad: Sequence[float],
+        free_velocity_rad_s: Sequence[float],
+        response: np.ndarray | None = None,
+    ) -> tuple[list[float], list[float], list[float]]:
+        """(explicit torques N m, motor target velocities rad/s, motor force limits N m) of the probe damper.
+
+        free_velocity_rad_s: each joint's velocity at the end of a step with every damper off and
+        every stiff spring off (the resolved springs' :meth:`spring_torques` and every other force
+        on); response: S, S[i, j] the velocity change of joint i (rad/s) per N m of torque on joint
+        j over the step, as measured in the walker (default: diagonal h / I, free joints). Solves
+        tau = -(K' q + D v+), v+ = v_free + S tau: v+ = (1 + S D)^-1 (v_free - S K' q), D = c
+        (+ h k where stiff), K' = k where stiff (else 0). A resolved joint gets its explicit spring
+        and a brake (target 0) limited to |tau|; a stiff joint a motor toward v+ limited to |tau|.
+        """
+        h, n = self.dt_s, len(self._params)
+        k = np.array([p[0] for p in self._params])
+        stiff = np.array([p[3] for p in self._params], dtype=bool)
+        d = np.array([p[1] for p in self._params]) + np.where(stiff, h * k, 0.0)
+        k_stiff = np.where(stiff, k, 0.0)
+        q = np.asarray(angle_rad, dtype=float)
+        s = np.diag(self.free_response) if response is None else np.asarray(response, dtype=float)
+        v_next = np.linalg.solve(
+            np.eye(n) + s * d, np.asarray(free_velocity_rad_s, dtype=float) - s @ (k_stiff * q)
+        )
+        tau = -(k_stiff * q + d * v_next)
+        torques = [0.0 if st else -kj * qj for st, kj, qj in zip(stiff, k, q, strict=True)]
+        targets = [float(v) if st else 0.0 for st, v in zip(stiff, v_next, strict=True)]
+        return torques, targets, [float(x) for x in np.abs(tau)]

@@ -118,6 +118,57 @@ class RigSetup:
     solver_iterations: int
 
 
+@dataclass(frozen=True)
+class BodyRigSetup:
+    """The body-driven damper rig: a heavy driver link swings on a fixed hinge (axis y) and drives a
+    light link through a compliant hinge (the knee, axis y, at the driver's far end). Both links
+    are uniform rods along +x, released from rest horizontal; gravity along -z; the driver's hinge
+    may also get a square-wave torque (+hip_torque_nm for the first half of each hip_period_s, then
+    minus, constant over each control step). Validated by the caller (tests, benchmarks)."""
+
+    elasticity: float  # knee spring k (N m/rad)
+    viscosity: float  # knee damper c (N m s/rad)
+    timestep_s: float = 0.01
+    duration_s: float = 1.0
+    driver_mass_kg: float = 10.0
+    driver_length_m: float = 0.5
+    link_mass_kg: float = 2.0
+    link_length_m: float = 0.5
+    gravity_m_s2: float = 9.8
+    hip_torque_nm: float = 0.0
+    hip_period_s: float = 0.5
+    solver_iterations: int = 50
+    compliant_damper: str = "brake"  # pybullet's knee damper (physics.compliant_damper)
+    substeps: int = 1  # MuJoCo: mj_steps of timestep_s / substeps per control step (a reference)
+
+    def hip_torque(self, step: int) -> float:
+        """The driver's hinge torque (N m) during control step `step` (0 first)."""
+        if not self.hip_torque_nm:
+            return 0.0
+        phase = (step * self.timestep_s / self.hip_period_s) % 1.0
+        return self.hip_torque_nm if phase < 0.5 else -self.hip_torque_nm
+
+    def inertias(self) -> tuple[float, float]:
+        """Each rod's moment of inertia about its centre (kg m^2): m L^2 / 12."""
+        return (
+            self.driver_mass_kg * self.driver_length_m**2 / 12.0,
+            self.link_mass_kg * self.link_length_m**2 / 12.0,
+        )
+
+
+@dataclass(frozen=True)
+class BodyRigResponse:
+    """The body-driven rig, one sample per control step (t = 0 first): the driver's angle, the knee's
+    angle and velocity, the knee's regime and the effective inertia its joint model used."""
+
+    t_s: list[float]
+    driver_angle_rad: list[float]
+    knee_angle_rad: list[float]
+    knee_velocity_rad_s: list[float]
+    regime: str
+    inertia_kg_m2: float
+
+
 class Engine(Protocol):
     """A physics engine behind the one episode loop (module doc)."""
 
@@ -136,6 +187,9 @@ class Engine(Protocol):
 
     def joint_rig(self, setup: RigSetup) -> JointResponse:
         """The compliant-joint rig through the walkers' own compliant-joint code path."""
+
+    def body_rig(self, setup: BodyRigSetup) -> BodyRigResponse:
+        """The body-driven damper rig through the walkers' own compliant-joint code path."""
 
     def render_poses(
         self,

@@ -30,6 +30,7 @@ from ppdw_sim.experiment.perturbation import (
 )
 
 ENGINES = ENGINE_NAMES  # the engine registry's names (ppdw_sim.engines)
+COMPLIANT_DAMPERS = ("brake", "probe")  # physics.compliant_damper (docs/model.md)
 BODIES = (
     "biped",
     "biped_single_actuator",
@@ -63,6 +64,9 @@ class PhysicsConfig:
     solver_iterations: int = 50
     slope_rad: float = 0.0  # ground pitch; positive = uphill in +x (robustness checks)
     engine: str = "pybullet"  # physics engine: pybullet (the default) or mujoco (docs/model.md)
+    # pybullet's compliant-joint damper (docs/model.md): brake (the force cap from the previous
+    # step's load) or probe (a probe step per step measures the free velocity); MuJoCo ignores it.
+    compliant_damper: str = "brake"
 
 
 @dataclass(frozen=True)
@@ -116,14 +120,17 @@ class ExperimentConfig:
     def to_dict(self) -> dict[str, Any]:
         """JSON/YAML-safe dict holding the whole config (round-trips through config_from_dict).
 
-        ``ga.fitness: nominal`` and an absent ``perturbations`` are left out, so a config without
-        them has the dict (and stored run config) it had before robust fitness existed."""
+        ``ga.fitness: nominal``, ``physics.compliant_damper: brake`` and an absent ``perturbations``
+        are left out, so a config without them has the dict (and stored run config) it had before
+        robust fitness and the probe damper existed."""
         d = dataclasses.asdict(dataclasses.replace(self, perturbations=None))
         del d["perturbations"]
         if self.perturbations is not None:
             d["perturbations"] = self.perturbations.to_dict()
         if d["ga"]["fitness"] == "nominal":
             del d["ga"]["fitness"]
+        if d["physics"]["compliant_damper"] == "brake":
+            del d["physics"]["compliant_damper"]
         return d
 
     def with_overrides(
@@ -201,6 +208,10 @@ def _check_ranges(c: ExperimentConfig) -> None:
     need(p.oscillator_torque_limit_nm > 0.0, "physics.oscillator_torque_limit_nm must be > 0")
     need(p.solver_iterations >= 1, "physics.solver_iterations must be >= 1")
     need(p.engine in ENGINES, f"physics.engine: {p.engine!r} is not one of {list(ENGINES)}")
+    need(
+        p.compliant_damper in COMPLIANT_DAMPERS,
+        f"physics.compliant_damper: {p.compliant_damper!r} is not one of {list(COMPLIANT_DAMPERS)}",
+    )
     need(abs(p.slope_rad) < 0.5, f"physics.slope_rad: {p.slope_rad} must be within +-0.5")
     t = c.termination
     need(

@@ -5,7 +5,7 @@ May import mujoco and the layers below the engines (description, experiment, act
 
 from __future__ import annotations
 
-from ppdw_sim.engines.base import JointResponse, RigSetup
+from ppdw_sim.engines.base import BodyRigResponse, BodyRigSetup, JointResponse, RigSetup
 from ppdw_sim.engines.mujoco import rig
 from ppdw_sim.engines.mujoco.session import MujocoSession
 from ppdw_sim.engines.mujoco.world import World
@@ -29,6 +29,10 @@ class MujocoEngine:
     def joint_rig(self, setup: RigSetup) -> JointResponse:
         """engines/mujoco/rig.py."""
         return rig.joint_rig(setup)
+
+    def body_rig(self, setup: BodyRigSetup) -> BodyRigResponse:
+        """engines/mujoco/rig.py."""
+        return rig.body_rig(setup)
 
     def render_poses(self, spec, physics, poses, size):
         """Not available: MuJoCo's renderer needs an OpenGL context."""

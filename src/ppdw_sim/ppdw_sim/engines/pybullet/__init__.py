@@ -5,7 +5,7 @@ May import pybullet and the layers below the engines (description, experiment, a
 
 from __future__ import annotations
 
-from ppdw_sim.engines.base import JointResponse, RigSetup
+from ppdw_sim.engines.base import BodyRigResponse, BodyRigSetup, JointResponse, RigSetup
 from ppdw_sim.engines.pybullet import render, rig
 from ppdw_sim.engines.pybullet.session import PybulletSession
 from ppdw_sim.engines.pybullet.world import World
@@ -31,6 +31,10 @@ class PybulletEngine:
     def joint_rig(self, setup: RigSetup) -> JointResponse:
         """engines/pybullet/rig.py."""
         return rig.joint_rig(setup)
+
+    def body_rig(self, setup: BodyRigSetup) -> BodyRigResponse:
+        """engines/pybullet/rig.py."""
+        return rig.body_rig(setup)
 
     def render_poses(self, spec, physics, poses, size):
         """engines/pybullet/render.py."""

@@ -4,7 +4,8 @@ Per step k (dt = physics.timestep_s, t = k dt):
 1. compliant joints get their spring-damper F = -k q - c dq from
    actuation.joint_model.CompliantJoints (an explicit spring torque where the step resolves it, an
    implicit stiff form where it does not, and the damper as a brake solved with every other force;
-   effective inertias from the mass matrix);
+   effective inertias from the mass matrix); with ``physics.compliant_damper: probe`` the brakes'
+   limits come from probe steps taken after 2. and 3. (engines/pybullet/probe.py);
 2. oscillators get angle control toward Gait.targets_rad(t) (the plan's command time) through
    pybullet's constraint motor, limited to physics.oscillator_torque_limit_nm; with an
    ``actuator:`` block (an RC servo) they are actuation.servo_model.ServoJoints instead: the target
@@ -24,9 +25,14 @@ import pybullet as pb
 from ppdw_sim.actuation.joint_model import CompliantJoints
 from ppdw_sim.actuation.servo_model import ServoJoints
 from ppdw_sim.engines.base import CHUNK_STEPS
+from ppdw_sim.engines.pybullet.probe import ProbeDamper
 from ppdw_sim.engines.pybullet.world import World, apply_compliant
 from ppdw_sim.episode.plan import EpisodePlan
 from ppdw_sim.episode.trace import Trace
+
+
+def _nothing() -> None:
+    """No push this step."""
 
 
 class PybulletSession:
@@ -86,6 +92,11 @@ class PybulletSession:
             else None
         )
         self.motor_tau = [0.0] * len(self.comp_idx)
+        self.probe = (
+            ProbeDamper(world.client, world.body, idx, self.comp_idx, self.compliant)
+            if self.comp_idx and ph.compliant_damper == "probe"
+            else None
+        )
         limits = plan.servo_limits
         self.servo = (
             ServoJoints(limits, world.effective_inertias(self.osc_idx), plan.dt_s)
@@ -110,6 +121,8 @@ class PybulletSession:
         )
         oscillators, hold, lag = self.oscillators, self.hold, plan.latency_steps
         compliant, servo, masses, feet = self.compliant, self.servo, self.masses, self.feet
+        probe = self.probe
+        brake = bool(comp_idx) and probe is None
         get_states, set_motors = pb.getJointStates, pb.setJointMotorControlArray
         get_links, get_base = pb.getLinkStates, pb.getBasePositionAndOrientation
         link_ids, plane, trunk_links = world.link_ids, world.plane, self.trunk_links
@@ -118,7 +131,7 @@ class PybulletSession:
         torques: list[float] = []
         last = min(plan.steps, self.k + self.chunk)
         for k in range(self.k + 1, last + 1):
-            if comp_idx:
+            if brake:
                 torques, targets, limits = compliant.commands(
                     [q[p] for p in comp_pos], [dq[p] for p in comp_pos], self.motor_tau
                 )
@@ -148,11 +161,11 @@ class PybulletSession:
                     forces=self.forces, positionGains=self.pos_gains, velocityGains=self.vel_gains,
                     physicsClientId=c,
                 )  # fmt: skip
-            if k == self.push_k:
-                where = get_base(body, physicsClientId=c)[0]
-                pb.applyExternalForce(
-                    body, -1, self.push_force.tolist(), where, pb.WORLD_FRAME, physicsClientId=c
-                )
+            push = self._push if k == self.push_k else _nothing
+            if probe is not None:
+                torques, targets, limits = probe.commands([q[p] for p in comp_pos], push)
+                apply_compliant(c, body, comp_idx, torques, targets, limits)
+            push()
             world.step()
             states = get_states(body, idx, physicsClientId=c)
             work = 0.0
@@ -191,6 +204,13 @@ class PybulletSession:
                 break
         self.q, self.dq = q, dq
         return self.k
+
+    def _push(self) -> None:
+        """The plan's push for the coming step: applyExternalForce at the root link's centre of mass
+        (pybullet clears it after the step)."""
+        c, body = self.world.client, self.world.body
+        where = pb.getBasePositionAndOrientation(body, physicsClientId=c)[0]
+        pb.applyExternalForce(body, -1, self.push_force.tolist(), where, pb.WORLD_FRAME, physicsClientId=c)
 
     def frame(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, dq, effort) of the last step (stepwise sessions; the start state before any step)."""
