@@ -26,17 +26,17 @@ steady state this estimate is exact whatever I is, so static deflections (q = L 
 speeds (L / c) are exact; I only shapes transients.
 
 The probe damper (``physics.compliant_damper: probe``) replaces that previous-step estimate by a
-measurement: the engine steps the world once with the compliant joints' dampers (and the stiff
-joints' springs) off and everything else as usual, reads each joint's free velocity v_free, puts
-the world back, and :meth:`CompliantJoints.implicit_commands` solves the spring-damper implicitly
-from it with the joint's measured response s (its velocity change per N m of its own torque over
-the step, h / I for a free joint; the engine measures it in the walker, constraints included):
-v+ = (v_free - s k' q) / (1 + s d) with d = c (+ h k, k' = k where stiff). A joint driven
-through the body (a swinging thigh, a servo, the ground) then gets c v+, not the cap of its own
-previous motion.
+measurement (the engine's probe steps, engines/pybullet/probe.py): each joint's free velocity
+v_free at the end of a step with the dampers (and stiff springs) off and everything else as
+usual, and the response S of the compliant joints' velocities to their torques over the step,
+constraints included (h / I on the diagonal for free joints). :meth:`CompliantJoints.implicit_commands`
+solves the spring-damper implicitly from them, tau = -(K' q + D v+) with v+ = v_free + S tau
+(D = c, + h k where stiff; K' = k where stiff): a joint driven through the body (a swinging
+thigh, a servo, the ground) gets c v+, not the cap of its own previous motion.
 
-This module is pure Python (no pybullet): the episode loop and the ``joint_response`` tool both
-call :meth:`CompliantJoints.commands` (one code path).
+This module is pure Python and numpy (no pybullet): the episode loop and the ``joint_response``
+tool both call :meth:`CompliantJoints.commands` (one code path), the probe damper and the body rig
+:meth:`CompliantJoints.implicit_commands`.
 """
 
 from __future__ import annotations
@@ -176,6 +176,6 @@ class CompliantJoints:
             np.eye(n) + s * d, np.asarray(free_velocity_rad_s, dtype=float) - s @ (k_stiff * q)
         )
         tau = -(k_stiff * q + d * v_next)
-        torques = [0.0 if st else -kj * qj for st, kj, qj in zip(stiff, k, q, strict=True)]
+        torques = [0.0 if st else float(-kj * qj) for st, kj, qj in zip(stiff, k, q, strict=True)]
         targets = [float(v) if st else 0.0 for st, v in zip(stiff, v_next, strict=True)]
         return torques, targets, [float(x) for x in np.abs(tau)]
