@@ -33,6 +33,7 @@ ENGINES = ENGINE_NAMES  # the engine registry's names (ppdw_sim.engines)
 PHYSICS_MODES = ("paper", "converged")
 PAPER_PHYSICS = {"timestep_s": 0.01, "contact_stiffness_n_m": 5000.0, "contact_damping_n_s_m": 3000.0}
 """The paper's section 2.1 numbers that physics.mode: paper stands for."""
+COMPLIANT_DAMPERS = ("brake", "probe")  # physics.compliant_damper (docs/model.md)
 BODIES = (
     "biped",
     "biped_single_actuator",
@@ -70,6 +71,9 @@ class PhysicsConfig:
     # the paper, not converged; "converged": the config's per-family numbers, each with its source
     # (docs/model.md, Converged physics). A label the reports print; tests hold configs/ to it.
     mode: str = "paper"
+    # pybullet's compliant-joint damper (docs/model.md): brake (the force cap from the previous
+    # step's load) or probe (a probe step per step measures the free velocity); MuJoCo ignores it.
+    compliant_damper: str = "brake"
 
 
 @dataclass(frozen=True)
@@ -123,8 +127,9 @@ class ExperimentConfig:
     def to_dict(self) -> dict[str, Any]:
         """JSON/YAML-safe dict holding the whole config (round-trips through config_from_dict).
 
-        ``ga.fitness: nominal`` and an absent ``perturbations`` are left out, so a config without
-        them has the dict (and stored run config) it had before robust fitness existed."""
+        ``ga.fitness: nominal``, ``physics.compliant_damper: brake`` and an absent ``perturbations``
+        are left out, so a config without them has the dict (and stored run config) it had before
+        robust fitness and the probe damper existed."""
         d = dataclasses.asdict(dataclasses.replace(self, perturbations=None))
         del d["perturbations"]
         if self.perturbations is not None:
@@ -133,6 +138,8 @@ class ExperimentConfig:
             del d["ga"]["fitness"]
         if d["physics"]["mode"] == "paper":  # the default: a stored run config as before the modes
             del d["physics"]["mode"]
+        if d["physics"]["compliant_damper"] == "brake":
+            del d["physics"]["compliant_damper"]
         return d
 
     def physics_summary(self) -> str:
@@ -219,6 +226,10 @@ def _check_ranges(c: ExperimentConfig) -> None:
     need(p.solver_iterations >= 1, "physics.solver_iterations must be >= 1")
     need(p.engine in ENGINES, f"physics.engine: {p.engine!r} is not one of {list(ENGINES)}")
     need(p.mode in PHYSICS_MODES, f"physics.mode: {p.mode!r} is not one of {list(PHYSICS_MODES)}")
+    need(
+        p.compliant_damper in COMPLIANT_DAMPERS,
+        f"physics.compliant_damper: {p.compliant_damper!r} is not one of {list(COMPLIANT_DAMPERS)}",
+    )
     need(abs(p.slope_rad) < 0.5, f"physics.slope_rad: {p.slope_rad} must be within +-0.5")
     t = c.termination
     need(
