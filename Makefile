@@ -40,7 +40,7 @@ REPLICATE_EXP2_DB := results/replicate_exp2.sqlite
 REPLICATE_EXP1B_DB := results/replicate_exp1b_active.sqlite
 SENSITIVITY := fall090 fall050 fall010 fall010_crawl fall010_crawl_tau50 fall010_crawl_tau25 fall010_crawl_kp1
 
-.PHONY: replicate-exp1 replicate-exp2 replicate-exp1-mujoco replicate-exp2-mujoco sensitivity
+.PHONY: replicate-exp1 replicate-exp2 replicate-exp1-mujoco replicate-exp2-mujoco sensitivity kit-gait
 
 # The affordable replications of the paper's two experiments through the ROS graph (2 sim nodes),
 # then their reports. Interrupted? Run the same target again: it resumes from the last committed
@@ -88,6 +88,16 @@ sensitivity: build
 	    || exit 1; done && \
 	  $(EVOLVE)/sensitivity $(foreach s,$(SENSITIVITY),--db results/sensitivity/$(s).sqlite) --workers 2 \
 	    --out reports/sensitivity/tables.md
+
+# The kit gait `make demo` exports for the real bottle walker: configs/bottle_ppdw.yaml evolved at
+# its own size (local backend, resumable: run it again to continue), then the candidate that passes
+# the build checks (expect: nominal >= 2 cm/s, dt/2 and the other engine 70-143 %, friction x0.8 and
+# x1.2 >= 70 %) written to configs/kit_gait/bottle_ppdw.json (committed). ~30-60 min on 2 cores.
+KIT_GAIT_DB := results/kit_gait.sqlite
+kit-gait: build
+	$(SETUP) && $(EVOLVE)/evolve --ros-args -p config:=configs/bottle_ppdw.yaml -p backend:=local -p workers:=2 \
+	  -p db:=$(KIT_GAIT_DB) -p export_dir:=results/kit_gait_best $(if $(wildcard $(KIT_GAIT_DB)),-p resume:=true) && \
+	  $(EVOLVE)/expect --db $(KIT_GAIT_DB) --pick configs/kit_gait/bottle_ppdw.json --workers 2
 
 bench: build
 	$(SETUP) && for b in bench/bench_*.py; do $(VPY) $$b || exit 1; done

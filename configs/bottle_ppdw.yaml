@@ -6,7 +6,7 @@
 # Genes (what a builder changes, genome.py): leg length and pitch, sole size, hip spring and
 # damping, battery position in the torso, servo amplitude (at most actuator.amplitude_max_rad) and cycle.
 name: bottle_ppdw
-description: "Bottle-kit biped PPDW (Fig. 13a) with an MG996R torso servo: 6 seeds x 30 generations x 40 genomes, 10 s"
+description: "Bottle-kit biped PPDW (Fig. 13a) with an MG996R torso servo: 3 seeds x 30 generations x 30 genomes, 10 s (make kit-gait)"
 body: bottle_ppdw
 duration_s: 10.0
 physics:
@@ -49,17 +49,17 @@ termination:
   crawl_contact: true            # a trunk link (pelvis, torso, battery) on the ground ends the episode
   stuck_distance_m: 0.002        # the kit's scale: 2 mm of foot movement per window
   stuck_window_s: 1.0
-ga:
-  seeds: 6
+ga:  # make kit-gait: ~0.9 s of CPU per genome (3 MuJoCo episodes of 10 s: dt 0.002 and two at dt/2..dt)
+  seeds: 3
   generations: 30
-  population: 40
+  population: 30
   crossover_rate: 0.1
   mutation_rate: 0.1
   fitness: mean  # robust fitness (issue 11): the mean over the nominal world and the perturbed ones
 perturbations:  # the real floor, build and servo (docs/running.md); redrawn every generation
   conditions: 2
-  engine: [same, other]  # the second condition in the other engine: no gait of one integrator only
-  timestep_scale: [0.5, 1.0]  # and each at a step between dt/2 and dt
+  timestep_scale: [0.5, 1.0]  # each at a step between dt/2 and dt: no gait of one time step only
+  # (no engine: other here: pybullet does not converge for the kit, docs/model.md, Converged physics)
   friction_scale: [0.7, 1.3]  # smooth floor to rubber on carpet, of the modelled 1.0
   contact_stiffness_scale: [0.5, 2.0]  # soft to hard floor
   contact_damping_scale: [0.5, 2.0]

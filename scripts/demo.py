@@ -1,15 +1,18 @@
 """`make demo`: the main job on embedded defaults, end to end.
 
-1. evolve the bottle-kit biped (configs/bottle_ppdw.yaml at the demo's size: 2 seeds x 12
-   generations x 24 genomes, 6 s episodes) through the ROS graph (auto-started sim nodes),
-   recording an MCAP log, with the Foxglove live view on (ws://127.0.0.1:8765, or a free port
-   if that one is taken);
+1. evolve the bottle-kit biped (configs/bottle_ppdw.yaml, converged physics, at the demo's size:
+   DEMO_SIZE, 6 s episodes) through the ROS graph (auto-started sim nodes), recording an MCAP
+   log, with the Foxglove live view on (ws://127.0.0.1:8765, or a free port if that one is taken);
 2. export each seed's best genome with its bridge params file (`export --servo maestro`) and
    print the log's mcap_info;
 3. write the report of the run;
-4. stream the best gait with its params file to a mock Maestro for a few seconds and print what
-   the device received, including how many targets sat at the bridge's limits (0: the evolved
-   gait fits the servo's travel).
+4. the gait for the real walker: the committed kit gait (configs/kit_gait/bottle_ppdw.json, from
+   `make kit-gait`: the kit config evolved at its own size, far longer than the demo can) with
+   its bridge params file and build plan (`expect --out --servo maestro`), and the table of what
+   to expect when you build it (nominal, dt/2, the other engine, friction x0.8 / x1.2);
+5. stream that gait with its params file to a mock Maestro for a few seconds and print what the
+   device received, including how many targets sat at the bridge's limits (0: the gait fits the
+   servo's travel).
 
 Every step runs the installed executables (what `ros2 run` starts). The demo starts afresh: it
 deletes its own old outputs first (results/demo.sqlite, results/demo_best, logs/demo,
@@ -30,7 +33,8 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 DEMO_CONFIG = "configs/bottle_ppdw.yaml"
-DEMO_SIZE = ["-p", "seeds:=2", "-p", "generations:=8", "-p", "population:=16", "-p", "duration_s:=6.0"]  # x3 episodes: robust fitness
+DEMO_SIZE = ["-p", "seeds:=2", "-p", "generations:=6", "-p", "population:=12", "-p", "duration_s:=6.0"]  # x3 episodes: robust fitness
+KIT_GAIT = REPO / "configs" / "kit_gait" / "bottle_ppdw.json"  # make kit-gait
 INSTALL = REPO / "ros_ws" / "install"
 
 
@@ -70,7 +74,7 @@ def main() -> None:
     results, logs, reports = REPO / "results", REPO / "logs", REPO / "reports" / "demo"
     for old in [results / "demo.sqlite", results / "demo.sqlite-wal", results / "demo.sqlite-shm"]:
         old.unlink(missing_ok=True)
-    for d in (results / "demo_best", logs / "demo", reports):  # explicitly: nothing overwrites a log
+    for d in (results / "demo_best", results / "demo_kit", logs / "demo", reports):  # nothing overwrites a log
         shutil.rmtree(d, ignore_errors=True)
     port = live_port()
     print(f"\nlive view: ws://127.0.0.1:{port} while the evolution runs (Foxglove: Open connection > "
@@ -82,10 +86,16 @@ def main() -> None:
          "--servo", "maestro"])  # fmt: skip
     best = sorted((results / "demo_best").glob("best_seed*.json"))
     fitness = {p.name: json.loads(p.read_text())["fitness"] for p in best}
-    top = max(best, key=lambda p: fitness[p.name])
-    params = top.with_name(f"{top.stem}.servo_maestro.yaml")
     run([exe("ppdw_evolve", "mcap_info"), str(logs / "demo" / "bottle_ppdw")])  # the run's log folder
     run([exe("ppdw_evolve", "report"), "--db", "results/demo.sqlite", "--out", str(reports)])
+    # The gait for the real walker: the committed kit gait, its files, what to expect when you build it.
+    print(f"\n== the gait for the real walker: {KIT_GAIT.relative_to(REPO)} (make kit-gait) ==", flush=True)
+    kit = subprocess.run([exe("ppdw_evolve", "expect"), "--genome", str(KIT_GAIT), "--out", str(results / "demo_kit"),
+                          "--servo", "maestro", "--workers", "2"], cwd=REPO)  # fmt: skip
+    if kit.returncode == 2:
+        sys.exit("demo: the kit gait could not be checked (see above)")
+    top = results / "demo_kit" / KIT_GAIT.name
+    params = top.with_name(f"{top.stem}.servo_maestro.yaml")
     # The servo side: record joint_commands and joint_states while the best gait streams.
     servo_log = logs / "demo" / "servo.mcap"
     recorder = subprocess.Popen(
@@ -106,7 +116,9 @@ def main() -> None:
     run([exe("ppdw_evolve", "mcap_info"), str(servo_log)])
     print("\n== demo outputs ==")
     print(f"database     : {results / 'demo.sqlite'}")
-    print(f"best genomes : {', '.join(str(p) for p in best)}  (fitness {fitness})")
+    print(f"best genomes : {', '.join(str(p) for p in best)}  (fitness {fitness}: the demo's short live run)")
+    print(f"kit gait     : {top} ({'passes' if kit.returncode == 0 else 'does NOT pass'} the build checks: "
+          f"{top.with_name(top.stem + '.expect.md')}; build plan {top.with_name(top.stem + '.plan.png')})")  # fmt: skip
     print(f"bridge params: {params} (center_us / us_per_rad: calibrate, docs/servo.md)")
     print(f"MCAP logs    : {logs / 'demo' / 'bottle_ppdw'} (the run), {servo_log} (the servo)")
     print(f"report       : {reports / 'report.md'}")

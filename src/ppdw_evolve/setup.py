@@ -27,6 +27,7 @@ setup(
             "report = ppdw_evolve.nodes.report:main",
             "robustness = ppdw_evolve.nodes.robustness:main",
             "convergence = ppdw_evolve.nodes.convergence:main",
+            "expect = ppdw_evolve.nodes.expect:main",
             "sensitivity = ppdw_evolve.nodes.sensitivity:main",
             "cluster_jobs = ppdw_evolve.nodes.cluster_jobs:main",
         ],

@@ -19,7 +19,7 @@ import multiprocessing
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from ppdw_sim.experiment.config import ExperimentConfig
+from ppdw_sim.experiment.config import ExperimentConfig, config_from_dict
 
 from ppdw_evolve.report.convergence import KEPT_MAX, KEPT_MIN
 from ppdw_evolve.report.robustness import OTHER_ENGINE, evaluate_variant, variant_config
@@ -74,9 +74,6 @@ def check_configs(config: ExperimentConfig) -> dict[str, dict]:
     base = config.to_dict()
     base.pop("perturbations", None)
     base["ga"].pop("fitness", None)
-    plain = type(config).__module__  # noqa: F841 (configs are validated by variant_config)
-    from ppdw_sim.experiment.config import config_from_dict
-
     nominal = config_from_dict(base)
     return {name: variant_config(nominal, name) for name in CHECKS}
 
@@ -89,10 +86,16 @@ def _run(jobs: list[tuple[dict, list[float]]], workers: int) -> list[dict]:
         return list(pool.map(evaluate_variant, *zip(*jobs, strict=True)))
 
 
-def expect_many(walkers: Sequence[tuple[ExperimentConfig, Sequence[float]]], workers: int = 1) -> list[list[Check]]:
+def expect_many(
+    walkers: Sequence[tuple[ExperimentConfig, Sequence[float]]], workers: int = 1
+) -> list[list[Check]]:
     """The table of each walker (same order); every episode of all walkers in one pool."""
     configs = [check_configs(c) for c, _ in walkers]
-    jobs = [(cfgs[n], [float(x) for x in loci]) for cfgs, (_, loci) in zip(configs, walkers, strict=True) for n in CHECKS]
+    jobs = [
+        (cfgs[n], [float(x) for x in loci])
+        for cfgs, (_, loci) in zip(configs, walkers, strict=True)
+        for n in CHECKS
+    ]
     results = _run(jobs, workers)
     tables = []
     for i, cfgs in enumerate(configs):
