@@ -4,7 +4,8 @@
 nominal, dt/2, other engine, friction x0.8 / x1.2 at the config's episode length) and its verdict.
 ``expect --db DB --pick OUT`` checks candidates of a run (each seed's best over all generations and
 the ``--top`` fittest of each seed's last generation), prints every table and writes the candidate
-that passes with the longest nominal walk (none passes: the closest, and exit status 1) as a genome
+that passes with the longest nominal walk (none passes: the one passing the most checks, then the
+closest, and exit status 1) as a genome
 file OUT, the table under ``"expectation"``. ``--genome FILE --out DIR`` also writes what a builder
 needs into DIR: the genome file with its table, ``<stem>.expect.md``, with ``--servo`` the bridge
 params file and, for the bottle kit, the build plan PNG. Exit status: 0 passes, 1 does not pass,
@@ -66,8 +67,8 @@ def _pick(args) -> int:
     best = (
         max(ok, key=lambda i: tables[i][0].distance_m)
         if ok
-        else max(range(len(cands)), key=lambda i: score(tables[i]))
-    )
+        else max(range(len(cands)), key=lambda i: (sum(c.passed for c in tables[i]), score(tables[i])))
+    )  # passing: the longest nominal walk; else the most checks passed, then the closest
     doc = genome_document(info, cands[best])
     doc["config_data"] = config.to_dict()
     doc.pop("source_path", None)
