@@ -12,6 +12,7 @@ from ppdw_evolve.nodes import robustness as robustness_cli
 from ppdw_evolve.report.robustness import VARIANT_NAMES, evaluate_variant, variant_config
 from ppdw_evolve.store.results import ResultsStore
 from ppdw_sim.description.genome import gene_table
+from ppdw_sim.engines import other_engine
 from ppdw_sim.evaluate import evaluate_loci
 from ppdw_sim.experiment.config import load_config
 
@@ -54,13 +55,14 @@ def test_variant_configs_change_one_thing():
 
 
 def test_the_bottle_walker_is_checked_in_the_other_engine_too():
-    """The RC servo model runs in MuJoCo as well: the kit's 'other engine' column is a real episode."""
+    """The RC servo model runs in both engines: the kit's 'other engine' column is a real episode."""
     cfg = load_config(REPO / "configs/bottle_ppdw.yaml").with_overrides(duration_s=1.0)
     loci = [0.0] * len(gene_table(cfg.body))
     other = variant_config(cfg, "other engine")
-    assert other["physics"]["engine"] == "mujoco" and other["actuator"] == cfg.to_dict()["actuator"]
-    mj, pb = evaluate_variant(other, loci), evaluate_variant(variant_config(cfg, "nominal"), loci)
-    assert mj["sim_time_s"] > 0.0 and mj != pb
+    assert other["physics"]["engine"] == other_engine(cfg.physics.engine) != cfg.physics.engine
+    assert other["actuator"] == cfg.to_dict()["actuator"]
+    there, here = evaluate_variant(other, loci), evaluate_variant(variant_config(cfg, "nominal"), loci)
+    assert there["sim_time_s"] > 0.0 and there != here
 
 
 def test_evaluate_variant_matches_the_stored_result(tiny_db):

@@ -69,7 +69,7 @@ def _header(run: data.RunData, reproduced: bool | None) -> list[str]:
     i = run.info
     lines = [f"# Report: {i['config_name']}", "",
              f"- database: `{run.path}`", f"- body: `{run.body}`; config description: \"{run.config.description}\"",
-             f"- physics engine: `{run.config.physics.engine}`",
+             f"- physics engine: `{run.config.physics.engine}`; {run.config.physics_summary()}",
              f"- code version: `{i['code_version']}`; started {i['started_at']}", f"- status: {_status(run)}",
              "", "## Scale (ours vs the paper's)", "",
              md.table(["", "ours", "paper"], data.scale_rows(run)), ""]  # fmt: skip

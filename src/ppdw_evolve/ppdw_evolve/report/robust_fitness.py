@@ -23,7 +23,8 @@ def _worst(result: dict) -> str:
     if not conds:
         return "-"
     worst = min(conds, key=lambda c: c["fitness"])
-    kinds = ", ".join(f"{k} {v:.3g}" for k, v in worst["condition"].items()) or "nominal"
+    kinds = ", ".join(f"{k} {v:.3g}" if isinstance(v, (int, float)) else f"{k} {v}"
+                      for k, v in worst["condition"].items()) or "nominal"  # fmt: skip
     return f"{kinds} ({worst['terminated'] or 'completed'})"
 
 
