@@ -54,6 +54,8 @@ class JobSettings:
     record_all_episodes: bool = False
     live_port: int = 0
     """Foxglove WebSocket live view on 127.0.0.1:live_port; 0 = off."""
+    live_seed: int = -1
+    """The seed whose best walker the live view shows first; -1 = the run's best (any seed)."""
 
 
 def effective_config(s: JobSettings) -> ExperimentConfig:
@@ -208,7 +210,7 @@ class EvolveJob:
         from ppdw_evolve.live.view import LiveError, LiveView
 
         try:
-            self.live = LiveView(self.config, self.s.live_port)
+            self.live = LiveView(self.config, self.s.live_port, seeds=self.seeds, live_seed=self.s.live_seed)
             self.live.start()
         except (LiveError, ValueError) as exc:
             self.live = None

@@ -1,20 +1,25 @@
 """A Foxglove WebSocket server streaming a running evolution (the evolve node's ``live_port``).
 
 Channels: the topics of the run's MCAP log with the log's schemas (name ``pkg/msg/Type``, encoding
-``ros2msg``, the same definition text) and message encoding ``cdr``: ``/evolve/results``,
-``/evolve/best``, ``/evolve/progress`` (each committed generation, the same bytes the log gets,
-stamped with the wall clock) and ``/replay/robot_description``, ``/replay/joint_states``,
-``/replay/tf``: the current best walker (the best so far of the seed being evolved) walking in a
-loop at real time; it switches when a better one is found (re-simulated here, in the view's
-thread). So ``docs/foxglove/ppdw_run_layout.json`` works live as on the file.
+``ros2msg``, the same definition text) and message encoding ``cdr``. After each committed
+generation: ``/evolve/best``, ``/evolve/generation`` and ``/evolve/progress`` at once, its
+``/evolve/results`` spread out (:mod:`~ppdw_evolve.live.pacing`, 10 Hz); the same bytes the log
+gets, stamped with the wall clock. ``/replay/robot_description``, ``/replay/joint_states``,
+``/replay/tf``: one walker walking in a loop at real time, re-simulated here (in the view's
+thread); which one, and when it changes, is :mod:`~ppdw_evolve.live.choice` (a newer best waits
+for the walk on screen to end; one seed at a time, ``live_seed``). So
+``docs/foxglove/ppdw_run_layout.json`` works live as on the file.
+
+Server capabilities: ``time`` (the server's clock, broadcast at every step of the view's thread,
+before that step's messages: players stamp what they receive with it, not with their own clock)
+and ``parameters`` (:mod:`~ppdw_evolve.live.controls`: ``live_seed`` set from the Parameters panel).
 
 Isolation: the run only calls :meth:`LiveView.on_generation`, which puts the generation on a
 bounded queue and returns (a full queue drops its oldest generation and counts it); everything
-else (serialization, re-simulation, the replay loop) runs in the view's own thread, and the SDK
-sends to each client from its own bounded outbox (``backlog`` messages; a slow client loses the
-oldest). A client that connects late gets the current walker's ``robot_description`` and the last
-best genome when it subscribes; the plots fill from then on (the MCAP log has the whole run).
-The server binds 127.0.0.1 only.
+else runs in the view's own thread, and the SDK sends to each client from its own bounded outbox
+(``backlog`` messages; a slow client loses the oldest). A client that subscribes late gets the
+walker's ``robot_description`` and its current pose at once, and the last best genome; the plots
+fill from then on (the MCAP log has the whole run). The server binds 127.0.0.1 only.
 """
 
 from __future__ import annotations
@@ -29,30 +34,21 @@ from typing import Any
 
 from ppdw_sim.config import ExperimentConfig
 
+from ppdw_evolve.live.choice import FOLLOW_BEST, Candidate, WalkerChoice
+from ppdw_evolve.live.controls import LIVE_WALKER, Controls
+from ppdw_evolve.live.pacing import Pacer
 from ppdw_evolve.live.walk_loop import REPLAY_PREFIX, WalkLoop
-from ppdw_evolve.mcap.run_recorder import (
-    ARRAY_TYPE,
-    STATUS_TYPE,
-    STRING_TYPE,
-    generation_messages,
-    walk_frames,
-)
+from ppdw_evolve.mcap.run_recorder import RUN_TOPICS, generation_messages, walk_frames
 from ppdw_evolve.mcap.schema import ros2msg_schema
-from ppdw_evolve.mcap.walk_replay import JOINT_STATE_TYPE, TF_TYPE, ReplayMessage, replay_topics
+from ppdw_evolve.mcap.walk_replay import ReplayMessage, WalkFrame, replay_topics
 
 _LOG = logging.getLogger(__name__)
 
 HOST = "127.0.0.1"
 DESCRIPTION_TOPIC, JOINT_STATES_TOPIC, TF_TOPIC = replay_topics(REPLAY_PREFIX)
-TOPICS: dict[str, str] = {
-    "/evolve/results": STRING_TYPE,
-    "/evolve/best": ARRAY_TYPE,
-    "/evolve/progress": STATUS_TYPE,
-    DESCRIPTION_TOPIC: STRING_TYPE,
-    JOINT_STATES_TOPIC: JOINT_STATE_TYPE,
-    TF_TOPIC: TF_TYPE,
-}
+TOPICS: dict[str, str] = dict(RUN_TOPICS)
 """Topic -> type: what the run's log holds (``mcap.run_recorder``), streamed live."""
+RESULTS_TOPIC = "/evolve/results"
 
 
 class LiveError(RuntimeError):
@@ -69,18 +65,19 @@ class LiveStats:
     generations_streamed: int = 0
     messages_logged: int = 0
     walkers: int = 0
-    """How many walkers were shown (a switch each time a better one was found)."""
+    """How many walkers were shown (each re-simulated once)."""
     errors: int = 0
     last_error: str = ""
     subscribed_topics: set[str] = field(default_factory=set)
 
 
 class _Listener:
-    """foxglove ServerListener: remembers which topics a client subscribed to (the view's thread
-    then sends what a late client would otherwise miss). Runs on the SDK's thread: tiny."""
+    """foxglove ServerListener: subscriptions (the view's thread then sends what a late client
+    would otherwise miss) and parameters. Runs on the SDK's threads: tiny, never calls the server."""
 
-    def __init__(self, on_subscribe: Callable[[str, int], None]) -> None:
+    def __init__(self, on_subscribe: Callable[[str, int], None], controls: Controls) -> None:
         self._on_subscribe = on_subscribe
+        self._controls = controls
 
     def on_subscribe(self, client: Any, channel: Any) -> None:
         self._on_subscribe(channel.topic, +1)
@@ -88,24 +85,40 @@ class _Listener:
     def on_unsubscribe(self, client: Any, channel: Any) -> None:
         self._on_subscribe(channel.topic, -1)
 
+    def on_get_parameters(self, client: Any, param_names: list[str], request_id: str | None = None) -> list:
+        from foxglove import Parameter
+
+        return [Parameter(name, value=value) for name, value in self._controls.get(param_names).items()]
+
+    def on_set_parameters(self, client: Any, parameters: list, request_id: str | None = None) -> list:
+        from foxglove import Parameter
+
+        values = self._controls.set({p.name: p.get_value() for p in parameters})
+        return [Parameter(name, value=value) for name, value in values.items()]
+
 
 class LiveView:
     """The live view of one run. ``start()`` opens the server on ``host:port`` (LiveError if it
     cannot), ``on_generation(record)`` is called by the run after each commit, ``close()`` stops
-    the thread and the server (idempotent). ``queue_size`` generations may wait for the thread;
-    ``backlog`` messages per client in the SDK's outbox; ``frame_every`` simulation steps per replay
-    frame (4 = 25 Hz at the 100 Hz step, as the log); ``linger_s``: how long ``close`` lets clients
-    receive the last messages before the server stops; ``clock`` gives ns since the epoch."""
+    the thread and the server (idempotent). ``seeds``: the run's seeds (default: the config's,
+    from 0); ``live_seed``: the walker to show (:mod:`~ppdw_evolve.live.choice`; ValueError if
+    invalid). ``queue_size`` generations may wait for the thread; ``backlog`` messages per client
+    in the SDK's outbox; ``frame_every`` simulation steps per replay frame (4 = 25 Hz at the 100 Hz
+    step, as the log); ``results_interval_s`` between two ``/evolve/results``; ``linger_s``: how
+    long ``close`` lets clients receive the last messages; ``clock`` gives ns since the epoch."""
 
     def __init__(
         self,
         config: ExperimentConfig,
         port: int,
         host: str = HOST,
+        seeds: list[int] | None = None,
+        live_seed: int = FOLLOW_BEST,
         queue_size: int = 16,
         backlog: int = 1024,
         frame_every: int = 4,
         pause_s: float = 0.5,
+        results_interval_s: float = 0.1,
         linger_s: float = 1.0,
         clock: Callable[[], int] = time.time_ns,
     ) -> None:
@@ -121,6 +134,9 @@ class LiveView:
         self.linger_s = linger_s
         self.clock = clock
         self.stats = LiveStats()
+        self._choice = WalkerChoice(list(range(config.ga.seeds)) if seeds is None else seeds, live_seed)
+        self.controls = Controls(self._choice.seeds, self._choice.live_seed, self._choice.check, self._wake_up)
+        self._results: Pacer[ReplayMessage] = Pacer(results_interval_s, max(3.0, results_interval_s))
         self._queue: queue.Queue = queue.Queue(maxsize=queue_size)
         self._queue_lock = threading.Lock()
         self._stop = threading.Event()
@@ -133,7 +149,7 @@ class LiveView:
         self._channels: dict[str, Any] = {}
         self._thread: threading.Thread | None = None
         self._walk: WalkLoop | None = None
-        self._walk_key: tuple[int, int] | None = None
+        self._next_walk: tuple[str, list[WalkFrame], Candidate] | None = None
         self._last_best: ReplayMessage | None = None
 
     @property
@@ -145,12 +161,14 @@ class LiveView:
         """Open the server and its channels, start the thread."""
         import foxglove
         from foxglove import Channel, Context, Schema
+        from foxglove.websocket import Capability
 
         context = self._context = Context()  # kept: dropping it closes every channel
         try:
             self._server = foxglove.start_server(
                 name="ppdw evolve", host=self.host, port=self.port, context=context,
-                server_listener=_Listener(self._subscribed), message_backlog_size=self.backlog,
+                capabilities=[Capability.Time, Capability.Parameters],
+                server_listener=_Listener(self._subscribed, self.controls), message_backlog_size=self.backlog,
             )  # fmt: skip
         except Exception as exc:  # the SDK raises a RuntimeError subclass: report it plainly
             raise LiveError(f"live view: cannot listen on {self.host}:{self.port}: {exc}") from None
@@ -194,6 +212,9 @@ class LiveView:
                       "%d messages", s.generations_streamed, s.generations_dropped, s.walkers, s.messages_logged)  # fmt: skip
 
     # -- the view's thread -----------------------------------------------------------------
+    def _wake_up(self) -> None:
+        self._wake.set()
+
     def _subscribed(self, topic: str, change: int) -> None:
         with self._resend_lock:
             self._subscriptions += change
@@ -208,10 +229,16 @@ class LiveView:
             channel.log(message.cdr, log_time=log_ns)
             self.stats.messages_logged += 1
 
+    def _next_due_ns(self) -> int | None:
+        times = [self._results.next_due_ns()]
+        if self._walk is not None:
+            times.append(self._walk.next_due_ns())
+        return min((t for t in times if t is not None), default=None)
+
     def _run(self) -> None:
         while not self._stop.is_set():
-            now = self.clock()
-            wait_s = 0.1 if self._walk is None else min(0.1, max(0.0, (self._walk.next_due_ns() - now) / 1e9))
+            due = self._next_due_ns()
+            wait_s = 0.1 if due is None else min(0.1, max(0.0, (due - self.clock()) / 1e9))
             self._wake.wait(wait_s)
             self._wake.clear()
             try:
@@ -219,7 +246,10 @@ class LiveView:
             except Exception as exc:  # never let the view die: count, log, go on
                 self._failed(exc)
         try:  # what the run committed last is streamed before the server stops (no new walker)
-            self._drain(new_walker=False)
+            now = self._tick()
+            self._drain(now)
+            for message in self._results.drain():
+                self._log(message, now)
         except Exception as exc:
             self._failed(exc)
 
@@ -228,47 +258,94 @@ class LiveView:
         self.stats.last_error = repr(exc)
         _LOG.warning("live view: %r", exc)
 
-    def _drain(self, new_walker: bool = True) -> None:
-        """Stream every queued generation; only the last one may bring a new walker (re-simulated)."""
-        records = []
+    def _tick(self) -> int:
+        """Broadcast the server's time (the ``time`` capability) and return it."""
+        now = self.clock()
+        if self._server is not None:
+            self._server.broadcast_time(now)
+        return now
+
+    def _drain(self, now: int) -> None:
+        """Stream every queued generation (each one's best is offered to the walker choice)."""
         while True:
             try:
-                records.append(self._queue.get_nowait())
+                record = self._queue.get_nowait()
             except queue.Empty:
                 break
-        for i, record in enumerate(records):
-            self._stream_generation(record, new_walker and i == len(records) - 1)
+            self._stream_generation(record, now)
 
     def _step(self) -> None:
-        self._drain()
+        now = self._tick()  # before this step's messages, which are stamped <= it
+        self._drain(now)
+        if self.controls.live_seed != self._choice.live_seed:
+            self._choice.select(self.controls.live_seed)  # checked by the controls already
+        for reason in self.controls.take_refusals():
+            self._status(f"live view: {reason}")
+        if self._choose_walker():  # a walker was re-simulated: time went on
+            now = self._tick()
+        self._resend_late(now)
+        if self._walk is not None:
+            for message in self._walk.due(now):
+                self._log(message, message.log_ns)
+        for message in self._results.due(now):
+            self._log(message, now)
+
+    def _status(self, text: str) -> None:
+        from foxglove import StatusLevel
+
+        _LOG.warning("%s", text)
+        self._server.publish_status(text, StatusLevel.Warning)
+
+    def _resend_late(self, now: int) -> None:
+        """What a client that just subscribed would otherwise wait for: the walker's body and pose
+        (before anything that refers to its frames), the last best genome."""
         with self._resend_lock:
             resend, self._resend = self._resend, set()
-        now = self.clock()
-        if DESCRIPTION_TOPIC in resend and self._walk is not None:
-            self._log(ReplayMessage(DESCRIPTION_TOPIC, STRING_TYPE, self._description_cdr(), 0), now)
+        if resend & {DESCRIPTION_TOPIC, TF_TOPIC, JOINT_STATES_TOPIC} and self._walk is not None:
+            self._log(self._walk.description(), now)
+            for message in self._walk.last_pose:
+                self._log(message, message.log_ns)
         if "/evolve/best" in resend and self._last_best is not None:
             self._log(self._last_best, now)
-        if self._walk is not None:
-            for message in self._walk.due(self.clock()):
-                self._log(message, message.log_ns)
 
-    def _description_cdr(self) -> bytes:
-        from rclpy.serialization import serialize_message
-        from std_msgs.msg import String
+    def _choose_walker(self) -> bool:
+        """Ask the choice what to show; a new walker starts at once (nothing on screen, or the
+        user chose another seed) or when the walk on screen has ended (its loop's end). True if
+        a walker was re-simulated (this takes a while: ~0.25 s for a 6 s demo walk)."""
+        walk = self._walk
+        ended = walk is None or walk.walked()
+        candidate = self._choice.pick(ended)
+        if candidate is not None:
+            urdf, frames = walk_frames(self.config, list(candidate.loci), self.frame_every)
+            self.stats.walkers += 1
+            if walk is None or not ended:
+                self._start_walk(urdf, frames, candidate)
+            else:
+                self._next_walk = (urdf, frames, candidate)
+        walk = self._walk
+        if self._next_walk is not None and walk is not None and walk.walked() and self.clock() >= walk.loop_end_ns:
+            self._start_walk(*self._next_walk)
+        return candidate is not None
 
-        assert self._walk is not None
-        return serialize_message(String(data=self._walk.urdf_xml))
+    def _start_walk(self, urdf: str, frames: list[WalkFrame], candidate: Candidate) -> None:
+        from foxglove import Parameter
 
-    def _stream_generation(self, record, new_walker: bool = True) -> None:
-        now = self.clock()
+        self._walk = WalkLoop(urdf, frames, self.clock(), pause_s=self.pause_s)
+        self._next_walk = None
+        text = f"seed={candidate.seed} generation={candidate.generation} fitness={candidate.fitness!r}"
+        self.controls.set_walker(text)
+        self._server.publish_parameter_values([Parameter(LIVE_WALKER, value=text)])
+
+    def _stream_generation(self, record, now: int) -> None:
+        results = []
         for message in generation_messages(record):
+            if message.topic == RESULTS_TOPIC:
+                results.append(message)
+                continue
             self._log(message, now)
             if message.topic == "/evolve/best":
                 self._last_best = message
+        self._results.push(results, now)
         self.stats.generations_streamed += 1
-        key = (int(record.seed), int(record.best_generation))
-        if new_walker and key != self._walk_key:  # a better walker (or the next seed's first)
-            self._walk_key = key  # set first: a walker that fails to simulate is not retried
-            urdf, frames = walk_frames(self.config, [float(x) for x in record.best_loci], self.frame_every)
-            self._walk = WalkLoop(urdf, frames, self.clock(), pause_s=self.pause_s)
-            self.stats.walkers += 1
+        self._choice.offer(int(record.seed), int(record.best_generation), float(record.best_result["fitness"]),
+                           [float(x) for x in record.best_loci])  # fmt: skip

@@ -8,15 +8,23 @@ ever overwritten (files are created exclusively). Every file carries a `ppdw_run
 ties the folder to its database: a new run refuses a folder holding another run's files.
 
 Per generation, after it is committed to the database, on one timeline that starts at the run's
-start (wall clock, ns): every episode result (`/evolve/results`, std_msgs/String JSON, one message
-per genome), the best genome so far (`/evolve/best`, std_msgs/Float64MultiArray), a replay of the
-generation's best walker re-simulated with the same code (`/replay/robot_description`,
-`/replay/joint_states`, `/replay/tf`: Foxglove's 3D panel shows it walking), and LAST the progress
-line (`/evolve/progress`, diagnostic_msgs/DiagnosticStatus): the marker of a complete generation.
-Then the chunk is flushed (and fsynced), so a crash loses at most the generation being written.
-Replays follow each other in log time (each starts after the previous one ends), so the log time
-of a message is a replay timeline, not the wall-clock time it was computed. With `all_episodes`
-every genome's walk is replayed (a paper-scale run would be ~75 GB; off by default).
+start (wall clock, ns): a replay of the generation's best walker re-simulated with the same code
+(`/replay/robot_description`, `/replay/joint_states`, `/replay/tf`: Foxglove's 3D panel shows it
+walking), first in the file and in time (its body and first pose at the generation's start, so
+nothing refers to the walker's frames before they exist); the best genome so far
+(`/evolve/best`, std_msgs/Float64MultiArray) and the generation number (`/evolve/generation`,
+std_msgs/Int32: the x value of the per-generation plot, on a topic of its own because
+Lichtblick's custom x-axis leaves a series empty when x and y share a topic) at the generation's
+start; every episode result (`/evolve/results`, std_msgs/String JSON, one message per genome)
+spread evenly over the generation's replay (a burst of hundreds of messages at one instant is
+what players flag as a high-frequency topic); and LAST in the file the progress line
+(`/evolve/progress`, diagnostic_msgs/DiagnosticStatus, stamped at the generation's start): the
+marker of a complete generation. Then the chunk is flushed (and fsynced), so a crash loses at
+most the generation being written. Replays follow each other in log time (each starts 1 s after
+the previous one ends), so the log time of a message is a replay timeline, not the wall-clock
+time it was computed: a log plays longer than its run took (a demo run of ~20 s makes a timeline
+of ~100 s). With `all_episodes` every genome's walk is replayed (a paper-scale run would be
+~75 GB; off by default).
 
 On resume (:class:`RunRecorder` on a folder with files): unfinished files are repaired
 (:mod:`ppdw_evolve.mcap.repair`: indexed again, messages after the last marker dropped), the
@@ -51,7 +59,18 @@ _LOG = logging.getLogger(__name__)
 STATUS_TYPE = "diagnostic_msgs/msg/DiagnosticStatus"
 ARRAY_TYPE = "std_msgs/msg/Float64MultiArray"
 STRING_TYPE = "std_msgs/msg/String"
+INT32_TYPE = "std_msgs/msg/Int32"
 MARKER_TOPIC = "/evolve/progress"
+RUN_TOPICS: dict[str, str] = {
+    "/replay/robot_description": STRING_TYPE,
+    "/replay/joint_states": "sensor_msgs/msg/JointState",
+    "/replay/tf": "tf2_msgs/msg/TFMessage",
+    "/evolve/results": STRING_TYPE,
+    "/evolve/best": ARRAY_TYPE,
+    "/evolve/generation": INT32_TYPE,
+    MARKER_TOPIC: STATUS_TYPE,
+}
+"""Topic -> type of everything a run's log holds (the live view streams the same)."""
 GENERATIONS_METADATA = "ppdw_generations"
 """Written when a file is closed: ``pairs`` = the file's "seed:generation" list (read on resume
 instead of decoding every marker)."""
@@ -139,12 +158,13 @@ def logged_generations(files: list[Path]) -> Counter[tuple[int, int]]:
 
 def generation_messages(record, recovered: bool = False) -> list[ReplayMessage]:
     """The messages of one committed generation (an evolution.GenerationRecord) the log holds and the
-    live view streams, serialized, in log order without the walk replay: every result
-    (``/evolve/results``), the best so far (``/evolve/best``), LAST the progress marker
-    (``/evolve/progress``). ``log_ns`` is 0: the caller stamps them."""
+    live view streams, serialized, in file order without the walk replay: every result
+    (``/evolve/results``), the best so far (``/evolve/best``), the generation number
+    (``/evolve/generation``), LAST the progress marker (``/evolve/progress``). ``log_ns`` is 0:
+    the caller stamps them."""
     from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
     from rclpy.serialization import serialize_message
-    from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayout, String
+    from std_msgs.msg import Float64MultiArray, Int32, MultiArrayDimension, MultiArrayLayout, String
 
     out = []
     for i, result in enumerate(record.results):
@@ -160,6 +180,7 @@ def generation_messages(record, recovered: bool = False) -> list[ReplayMessage]:
     dim = MultiArrayDimension(label=label, size=len(record.best_loci), stride=len(record.best_loci))
     best = Float64MultiArray(layout=MultiArrayLayout(dim=[dim]), data=list(record.best_loci))
     out.append(ReplayMessage("/evolve/best", ARRAY_TYPE, serialize_message(best), 0))
+    out.append(ReplayMessage("/evolve/generation", INT32_TYPE, serialize_message(Int32(data=int(record.generation))), 0))
     fitness = [float(r["fitness"]) for r in record.results]
     status = DiagnosticStatus(name=f"seed {record.seed}", hardware_id="ppdw_evolve",
                               message=f"seed {record.seed} generation {record.generation}"
@@ -234,13 +255,15 @@ class RunRecorder:
         messages = generation_messages(record, recovered)
         self._writing = (record.seed, record.generation)
         t0 = self.cursor_ns
-        for m in messages[:-1]:  # results, best
-            rec.write(m.topic, m.type_name, m.cdr, t0)
-        for urdf, frames in replays:
-            write_walk_replay(rec, urdf, frames, self.cursor_ns + 1_000_000, prefix="/replay")
+        for urdf, frames in replays:  # first: the walker's body and pose before anything else
+            write_walk_replay(rec, urdf, frames, self.cursor_ns, prefix="/replay")
             self.cursor_ns += int((frames[-1].t_s if frames else 0.0) * 1e9) + 1_000_000_000
-        marker = messages[-1]
-        rec.write(marker.topic, marker.type_name, marker.cdr, t0)
+        results = [m for m in messages if m.topic == "/evolve/results"]
+        gap = max(1, (self.cursor_ns - t0) // (len(results) + 1))  # spread over the replay
+        for i, m in enumerate(results):
+            rec.write(m.topic, m.type_name, m.cdr, t0 + (i + 1) * gap)
+        for m in messages[len(results) :]:  # best, generation, LAST the marker
+            rec.write(m.topic, m.type_name, m.cdr, t0)
         rec.flush(fsync=self.fsync)
         self.logged[self._writing] += 1
         self._this_file.append(self._writing)

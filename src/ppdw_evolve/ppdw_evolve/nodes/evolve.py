@@ -72,6 +72,9 @@ class EvolveNode(Node):
         self.declare_parameter(
             "live_port", 0, d(description="Foxglove WebSocket live view on 127.0.0.1:<port>; 0 = off")
         )
+        self.declare_parameter(
+            "live_seed", -1, d(description="live view: the seed whose best walker is shown; -1 = the run's best")
+        )
         self.add_on_set_parameters_callback(self._on_set)
         self.progress_pub = self.create_publisher(DiagnosticStatus, "~/progress", 10)
         self.best_pub = self.create_publisher(Float64MultiArray, "~/best", 10)
@@ -121,7 +124,8 @@ class EvolveNode(Node):
 
 def validate_parameter(name: str, value) -> str | None:
     """A reason string if a parameter value is invalid, else None."""
-    ints = ("workers", "seeds", "seed_offset", "generations", "population", "concurrent_seeds", "live_port")
+    ints = ("workers", "seeds", "seed_offset", "generations", "population", "concurrent_seeds", "live_port",
+            "live_seed")  # fmt: skip
     if name == "backend" and value not in BACKENDS:
         return f"backend must be one of {list(BACKENDS)}, got {value!r}"
     if name in ints and (not isinstance(value, int) or isinstance(value, bool)):
@@ -132,6 +136,8 @@ def validate_parameter(name: str, value) -> str | None:
         return f"{name} must be >= 0, got {value}"
     if name == "live_port" and not 0 <= value <= 65535:
         return f"live_port must be 0 (off) or a TCP port 1..65535, got {value}"
+    if name == "live_seed" and value < -1:
+        return f"live_seed must be -1 (the run's best) or a seed of the run, got {value}"
     if name == "population" and value == 1:
         return "population must be >= 2"
     if name in ("duration_s", "episode_timeout_s", "discover_s") and (
