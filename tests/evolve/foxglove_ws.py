@@ -127,7 +127,9 @@ def watch(url: str, timeout_s: float, read: bool = True, stop: threading.Event |
     timeout). ``requests``: JSON ops sent ``(seconds after subscribing, op)``."""
     out = Received()
     try:
-        asyncio.run(_session(url, timeout_s, read, out, stop or threading.Event(), subprotocols, list(requests)))
+        asyncio.run(
+            _session(url, timeout_s, read, out, stop or threading.Event(), subprotocols, list(requests))
+        )
     except Exception as exc:  # reported in ``error``, the test decides
         out.error = repr(exc)
     return out

@@ -66,7 +66,9 @@ class WalkerChoice:
             self.live_seed = live_seed
             self._user_changed = True
 
-    def offer(self, seed: int, generation: int, fitness: float, loci: list[float] | tuple[float, ...]) -> None:
+    def offer(
+        self, seed: int, generation: int, fitness: float, loci: list[float] | tuple[float, ...]
+    ) -> None:
         """A committed generation's best so far of ``seed`` (found in ``generation``). A seed
         outside the run, or an older best than the one held, is ignored."""
         if seed not in self.seeds:
@@ -74,7 +76,9 @@ class WalkerChoice:
         held = self._best.get(seed)
         if held is not None and generation < held.generation:
             return
-        self._best[seed] = Candidate(int(seed), int(generation), float(fitness), tuple(float(x) for x in loci))
+        self._best[seed] = Candidate(
+            int(seed), int(generation), float(fitness), tuple(float(x) for x in loci)
+        )
 
     def wanted(self) -> Candidate | None:
         """The walker the current choice asks for (None: nothing to show for it yet)."""

@@ -74,7 +74,9 @@ class Controls:
                     self._refused.append(f"{name} is read only")
             else:
                 with self._lock:
-                    self._refused.append(f"no parameter {name!r}; the live view has {LIVE_SEED}, {', '.join(READ_ONLY)}")
+                    self._refused.append(
+                        f"no parameter {name!r}; the live view has {LIVE_SEED}, {', '.join(READ_ONLY)}"
+                    )
         if changed:
             self._on_change()
         values = self.values()

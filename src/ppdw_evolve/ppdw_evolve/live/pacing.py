@@ -23,7 +23,9 @@ class Pacer(Generic[T]):
 
     def __init__(self, interval_s: float = 0.1, max_lag_s: float = 3.0) -> None:
         if not interval_s > 0 or not max_lag_s >= interval_s:
-            raise ValueError(f"need interval_s > 0 and max_lag_s >= interval_s, got {interval_s}, {max_lag_s}")
+            raise ValueError(
+                f"need interval_s > 0 and max_lag_s >= interval_s, got {interval_s}, {max_lag_s}"
+            )
         self.interval_ns = int(round(interval_s * 1e9))
         self.max_lag_ns = int(round(max_lag_s * 1e9))
         self._queue: deque[T] = deque()

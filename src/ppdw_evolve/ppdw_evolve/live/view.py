@@ -135,7 +135,9 @@ class LiveView:
         self.clock = clock
         self.stats = LiveStats()
         self._choice = WalkerChoice(list(range(config.ga.seeds)) if seeds is None else seeds, live_seed)
-        self.controls = Controls(self._choice.seeds, self._choice.live_seed, self._choice.check, self._wake_up)
+        self.controls = Controls(
+            self._choice.seeds, self._choice.live_seed, self._choice.check, self._wake_up
+        )
         self._results: Pacer[ReplayMessage] = Pacer(results_interval_s, max(3.0, results_interval_s))
         self._queue: queue.Queue = queue.Queue(maxsize=queue_size)
         self._queue_lock = threading.Lock()
@@ -323,7 +325,12 @@ class LiveView:
             else:
                 self._next_walk = (urdf, frames, candidate)
         walk = self._walk
-        if self._next_walk is not None and walk is not None and walk.walked() and self.clock() >= walk.loop_end_ns:
+        if (
+            self._next_walk is not None
+            and walk is not None
+            and walk.walked()
+            and self.clock() >= walk.loop_end_ns
+        ):
             self._start_walk(*self._next_walk)
         return candidate is not None
 

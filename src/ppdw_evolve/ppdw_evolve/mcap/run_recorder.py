@@ -180,7 +180,11 @@ def generation_messages(record, recovered: bool = False) -> list[ReplayMessage]:
     dim = MultiArrayDimension(label=label, size=len(record.best_loci), stride=len(record.best_loci))
     best = Float64MultiArray(layout=MultiArrayLayout(dim=[dim]), data=list(record.best_loci))
     out.append(ReplayMessage("/evolve/best", ARRAY_TYPE, serialize_message(best), 0))
-    out.append(ReplayMessage("/evolve/generation", INT32_TYPE, serialize_message(Int32(data=int(record.generation))), 0))
+    out.append(
+        ReplayMessage(
+            "/evolve/generation", INT32_TYPE, serialize_message(Int32(data=int(record.generation))), 0
+        )
+    )
     fitness = [float(r["fitness"]) for r in record.results]
     status = DiagnosticStatus(name=f"seed {record.seed}", hardware_id="ppdw_evolve",
                               message=f"seed {record.seed} generation {record.generation}"

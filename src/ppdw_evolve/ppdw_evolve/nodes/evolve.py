@@ -73,7 +73,9 @@ class EvolveNode(Node):
             "live_port", 0, d(description="Foxglove WebSocket live view on 127.0.0.1:<port>; 0 = off")
         )
         self.declare_parameter(
-            "live_seed", -1, d(description="live view: the seed whose best walker is shown; -1 = the run's best")
+            "live_seed",
+            -1,
+            d(description="live view: the seed whose best walker is shown; -1 = the run's best"),
         )
         self.add_on_set_parameters_callback(self._on_set)
         self.progress_pub = self.create_publisher(DiagnosticStatus, "~/progress", 10)
