@@ -141,6 +141,8 @@ def layout_references(layout: dict) -> LayoutReferences:
                 refs.paths.append((panel_id, config["xAxisPath"]["value"], True))
         elif kind in ("RawMessages", "Table"):
             refs.paths.append((panel_id, config["topicPath"], False))
+        elif kind == "Parameters":
+            pass  # the data source's parameters (a live connection's): no topic
         else:
             raise ValueError(f"{panel_id}: a panel type this check does not know")
     return refs

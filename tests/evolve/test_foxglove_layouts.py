@@ -1,11 +1,21 @@
 """The shipped Foxglove layouts (docs/foxglove/*.json) fit the logs the project writes: every
 topic, message path and TF frame a panel refers to exists in a real evolve run log / servo log
 (read with the project's MCAP reader and decoded), plot values are numbers, and every config key
-is one Foxglove's own layout model (the foxglove-sdk ``layouts`` module) knows for that panel."""
+is one Foxglove's own layout model (the foxglove-sdk ``layouts`` module) knows for that panel.
+
+And they work in the open-source Lichtblick (1.28) as in Foxglove's app, whose rules (read in
+Lichtblick's source) are checked here: a custom x-axis path on another topic than its y paths
+(Lichtblick's file player drops the y values of a batch of the x-axis topic), the axes of every
+TF frame a walker has hidden (``transforms["frame:<id>"].visible``), legends beside the plots
+rather than floating over them, no topic above 60 messages per second ("High frequency topics"),
+and the walker's body and first transform at the start of each log file (before anything that
+refers to its frames)."""
 
 from __future__ import annotations
 
+import bisect
 import dataclasses
+import itertools
 import json
 import signal
 import subprocess
@@ -20,7 +30,7 @@ from foxglove_paths import evaluate, is_plottable, layout_leaves, layout_referen
 
 sys.path.insert(0, str(REPO / "src" / "ppdw_evolve"))
 
-from ppdw_evolve.mcap.reader import iter_decoded  # noqa: E402
+from ppdw_evolve.mcap.reader import iter_decoded, iter_raw_messages, part_paths  # noqa: E402
 
 LAYOUTS = REPO / "docs" / "foxglove"
 RUN_LAYOUT = LAYOUTS / "ppdw_run_layout.json"
@@ -39,14 +49,19 @@ def decoded_by_topic(log: Path) -> dict[str, list]:
 
 
 @pytest.fixture(scope="module")
-def run_log(tmp_path_factory) -> dict[str, list]:
+def run_folder(tmp_path_factory) -> Path:
     """A tiny evolve run recorded the way the demo records (a run folder of numbered files)."""
     tmp = tmp_path_factory.mktemp("run")
     cmd = [str(executable("ppdw_evolve", "evolve")), "--ros-args", *TINY, "-p", f"db:={tmp / 'run.sqlite'}",
            "-p", f"export_dir:={tmp / 'best'}", "-p", "record:=true", "-p", f"record_dir:={tmp / 'logs'}"]  # fmt: skip
     proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr + proc.stdout
-    return decoded_by_topic(tmp / "logs" / "bottle_ppdw")
+    return tmp / "logs" / "bottle_ppdw"
+
+
+@pytest.fixture(scope="module")
+def run_log(run_folder) -> dict[str, list]:
+    return decoded_by_topic(run_folder)
 
 
 @pytest.fixture(scope="module")
@@ -128,6 +143,8 @@ def unknown_keys(layout: dict) -> list[str]:
             )
             for name, layer in config.get("layers", {}).items():
                 check(f"{panel_id}.layers.{name}", layer, layer_classes[layer["layerId"]])
+            for name, frame in config.get("transforms", {}).items():
+                check(f"{panel_id}.transforms.{name}", frame, "BaseRendererLayerSettingsTransform")
         elif kind == "Plot":
             check(panel_id, config, "PlotConfig")
             for i, series in enumerate(config.get("paths", [])):
@@ -136,6 +153,9 @@ def unknown_keys(layout: dict) -> list[str]:
                 check(f"{panel_id}.xAxisPath", config["xAxisPath"], "PlotXAxisPath")
         elif kind == "RawMessages":
             check(panel_id, config, "RawMessagesConfig")
+        elif kind == "Parameters":  # Foxglove's model: any config; the panel needs none
+            if config != {}:
+                bad.append(f"{panel_id}: a config the Parameters panel does not have: {config}")
         else:
             bad.append(f"{panel_id}: unknown panel type")
     return bad
@@ -156,11 +176,8 @@ def test_run_layout_fits_an_evolve_run_log(run_log):
     topics = {parse(p).topic for _, p, _ in refs.paths}
     assert {"/replay/robot_description", "/evolve/progress", "/evolve/best", "/evolve/results"} <= topics
     assert "<robot" in run_log["/replay/robot_description"][0].data
-    # the per-generation plot's x values are the generations, in the order of its y values
-    gen = parse('/evolve/progress.values[:]{key=="generation"}.value')
-    got = [int(v) for m in run_log["/evolve/progress"] for v in evaluate(gen, m)]
     want = [int({kv.key: kv.value for kv in m.values}["generation"]) for m in run_log["/evolve/progress"]]
-    assert got == want and sorted(got) == [0, 0, 1, 1, 2, 2]  # both seeds' 3 generations (in flight together)
+    assert sorted(want) == [0, 0, 1, 1, 2, 2]  # both seeds' 3 generations (in flight together)
 
 
 def test_servo_layout_fits_a_servo_log(servo_log):
@@ -203,3 +220,110 @@ def test_message_path_subset():
     assert evaluate(parse("/t.pos[-1]"), msg) == [3]
     with pytest.raises(ValueError):
         parse("/t.values[:]{key~='x'}")
+
+
+def plots(layout: dict) -> dict[str, dict]:
+    return {k: v for k, v in layout["configById"].items() if k.startswith("Plot!")}
+
+
+@pytest.mark.parametrize("path", [RUN_LAYOUT, SERVO_LAYOUT], ids=lambda p: p.name)
+def test_legends_sit_beside_the_plots_not_over_them(path):
+    for panel, config in plots(json.loads(path.read_text())).items():
+        assert config.get("legendDisplay") in ("top", "left") or config.get("showLegend") is False, panel
+
+
+def test_a_custom_x_axis_comes_from_its_own_topic_and_pairs_with_its_y_values(run_folder):
+    """Lichtblick pairs the i-th x value with the i-th y value of the whole log, and its file
+    player leaves the y series empty when they share the x path's topic."""
+    layout = json.loads(RUN_LAYOUT.read_text())
+    custom = {k: c for k, c in plots(layout).items() if c.get("xAxisVal") in ("custom", "currentCustom")}
+    assert custom, "the run layout has a per-generation plot"
+    by_time: dict[str, list] = defaultdict(list)
+    for raw, msg in sorted(iter_decoded(run_folder), key=lambda rm: rm[0].log_time_ns):
+        by_time[raw.topic].append(msg)
+    for panel, config in custom.items():
+        x = parse(config["xAxisPath"]["value"])
+        xs = [v for m in by_time[x.topic] for v in evaluate(x, m)]
+        for series in config["paths"]:
+            y = parse(series["value"])
+            assert y.topic != x.topic, f"{panel}: {series['value']} shares the x-axis topic"
+            ys = [v for m in by_time[y.topic] for v in evaluate(y, m)]
+            assert len(ys) == len(xs) == 6, panel
+        # each pair is one generation: x = the generation of the progress message at the same index
+        gens = [int({kv.key: kv.value for kv in m.values}["generation"]) for m in by_time["/evolve/progress"]]
+        assert [int(v) for v in xs] == gens
+
+
+def body_frames() -> dict[str, set[str]]:
+    """Every body config's TF frames (its URDF links and ``world``), from the project's own code."""
+    from ppdw_evolve.mcap.walk_replay import urdf_link_parents
+    from ppdw_sim.config import ConfigError, load_config
+    from ppdw_sim.families import decode_for
+    from ppdw_sim.urdf import to_urdf
+
+    out = {}
+    for path in sorted((REPO / "configs").glob("*.yaml")):
+        try:
+            config = load_config(path)
+        except ConfigError:
+            continue  # a servo or cluster file
+        loci = [0.0] * 10
+        for _ in range(2):
+            try:
+                spec = decode_for(config, loci)
+                break
+            except ValueError as exc:  # "needs N loci"
+                loci = [0.0] * int(str(exc).split("needs ")[1].split()[0])
+        root, parents = urdf_link_parents(to_urdf(spec))
+        out[path.name] = {"world", root, *parents}
+    return out
+
+
+def test_every_frame_a_walker_has_is_drawn_without_axes(run_log):
+    walker = json.loads(RUN_LAYOUT.read_text())["configById"]["3D!ppdwwalker"]
+    hidden = {k.removeprefix("frame:") for k, v in walker["transforms"].items() if v == {"visible": False}}
+    logged = {
+        f for m in run_log["/replay/tf"] for t in m.transforms for f in (t.header.frame_id, t.child_frame_id)
+    }
+    assert len(logged) == 8 and logged <= hidden  # bottle_ppdw: world and 7 links
+    frames = body_frames()
+    assert len(frames) >= 10
+    for name, body in frames.items():
+        assert body <= hidden, f"{name}: frames with axes: {sorted(body - hidden)}"
+    assert set(walker["transforms"]) == {f"frame:{f}" for f in hidden}  # nothing else in there
+
+
+def test_no_topic_of_a_run_log_is_high_frequency(run_folder):
+    """Lichtblick's rule for a file: messages / the log's duration <= 60 per topic; also per topic
+    between its own first and last message, and in any 1 s window; a generation's results are
+    not one burst at one instant but 10 Hz at most."""
+    times: dict[str, list[int]] = defaultdict(list)
+    for raw in iter_raw_messages(run_folder):
+        times[raw.topic].append(raw.log_time_ns)
+    start, end = min(min(t) for t in times.values()), max(max(t) for t in times.values())
+    for topic, ts in times.items():
+        ts.sort()
+        assert len(ts) / ((end - start) / 1e9) <= 60, topic
+        if len(ts) > 1 and ts[-1] > ts[0]:
+            assert (len(ts) - 1) / ((ts[-1] - ts[0]) / 1e9) <= 60, topic
+        window = max(bisect.bisect_right(ts, t + 1_000_000_000) - i for i, t in enumerate(ts))
+        assert window <= 30, f"{topic}: {window} messages within 1 s"
+    results = times["/evolve/results"]  # a generation's results, spread over its replay
+    assert len(results) == 2 * 3 * 6 and min(b - a for a, b in itertools.pairwise(results)) >= 100_000_000
+
+
+def test_each_log_file_starts_with_the_walker(run_folder):
+    """At a file's first instant (where a player opens, paused) the walker's body and the
+    transforms of the display frame are there, and nothing comes before them."""
+    follow = json.loads(RUN_LAYOUT.read_text())["configById"]["3D!ppdwwalker"]["followTf"]
+    files = part_paths(run_folder)
+    assert files
+    for path in files:
+        raws = list(iter_decoded(path))
+        first = min(raw.log_time_ns for raw, _ in raws)
+        at_start = {raw.topic: msg for raw, msg in raws if raw.log_time_ns == first}
+        assert "/replay/robot_description" in at_start and "/replay/tf" in at_start, path.name
+        assert follow in {t.child_frame_id for t in at_start["/replay/tf"].transforms}
+        starts = {raw.log_time_ns for raw, _ in raws if raw.topic == "/replay/robot_description"}
+        markers = [raw.log_time_ns for raw, _ in raws if raw.topic == "/evolve/progress"]
+        assert markers and set(markers) <= starts  # every generation: its walker first, at its start
