@@ -386,8 +386,9 @@ def test_a_newer_best_waits_for_the_walk_to_end_and_live_seed_picks_the_seed():
              for group in split_loops(js, lambda m: m[0], starts)]  # fmt: skip
     names = []
     for loop in loops:
-        name = next((n for n, w in walk.items() if w[: len(loop)] == loop), None)
-        assert name is not None, "a loop that is no walker's walk"
+        fits = [n for n, w in walk.items() if w[: len(loop)] == loop]  # every walk starts at rest:
+        assert fits, "a loop that is no walker's walk"  # a short loop may fit several walks
+        name = names[-1][0] if names and names[-1][0] in fits else fits[0]
         names.append((name, loop == walk[name]))
     shown = [n for i, (n, _) in enumerate(names) if i == 0 or names[i - 1][0] != n]
     assert shown == ["A", "A2", "B"]  # seed 0's better A2 never replaced B: one seed at a time
