@@ -5,9 +5,10 @@ Channels: the topics of the run's MCAP log with the log's schemas (name ``pkg/ms
 generation: ``/evolve/best``, ``/evolve/generation`` and ``/evolve/progress`` at once, its
 ``/evolve/results`` spread out (:mod:`~ppdw_evolve.live.pacing`, 10 Hz); the same bytes the log
 gets, stamped with the wall clock. ``/replay/robot_description``, ``/replay/joint_states``,
-``/replay/tf``: one walker walking in a loop at real time, re-simulated here (in the view's
-thread); which one, and when it changes, is :mod:`~ppdw_evolve.live.choice` (a newer best waits
-for the walk on screen to end; one seed at a time, ``live_seed``). So
+``/replay/tf``: one walker walking in a loop at real time, re-simulated here (in a helper thread,
+while the walk on screen goes on); which one, and when it changes, is
+:mod:`~ppdw_evolve.live.choice` (a newer best waits for the walk on screen to end; one seed at a
+time, ``live_seed``). So
 ``docs/foxglove/ppdw_run_layout.json`` works live as on the file.
 
 Server capabilities: ``time`` (the server's clock, broadcast at every step of the view's thread,
@@ -29,6 +30,7 @@ import queue
 import threading
 import time
 from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -151,7 +153,9 @@ class LiveView:
         self._channels: dict[str, Any] = {}
         self._thread: threading.Thread | None = None
         self._walk: WalkLoop | None = None
-        self._next_walk: tuple[str, list[WalkFrame], Candidate] | None = None
+        self._simulator = ThreadPoolExecutor(max_workers=1, thread_name_prefix="ppdw-live-sim")
+        self._next_walk: tuple[Candidate, Future, bool] | None = None
+        """The walker being prepared: candidate, its simulation, whether it starts at once."""
         self._last_best: ReplayMessage | None = None
 
     @property
@@ -200,6 +204,7 @@ class LiveView:
         if self._thread is not None:
             self._thread.join(timeout=5.0)
             self._thread = None
+        self._simulator.shutdown(wait=False, cancel_futures=True)
         if self._subscriptions > 0 and self.linger_s > 0:
             time.sleep(self.linger_s)  # the SDK has no flush: let the outboxes send the last generation
         for channel in self._channels.values():
@@ -283,11 +288,15 @@ class LiveView:
             self._choice.select(self.controls.live_seed)  # checked by the controls already
         for reason in self.controls.take_refusals():
             self._status(f"live view: {reason}")
-        if self._choose_walker():  # a walker was re-simulated: time went on
-            now = self._tick()
+        self._choose_walker(now)
         self._resend_late(now)
-        if self._walk is not None:
-            for message in self._walk.due(now):
+        walk = self._walk
+        # the next walker is still being simulated when the walk on screen ends: hold its last pose
+        holding = (
+            walk is not None and walk.walked() and self._next_walk is not None and not self._next_walk[2]
+        )
+        if walk is not None and not holding:
+            for message in walk.due(now):
                 self._log(message, message.log_ns)
         for message in self._results.due(now):
             self._log(message, now)
@@ -310,35 +319,38 @@ class LiveView:
         if "/evolve/best" in resend and self._last_best is not None:
             self._log(self._last_best, now)
 
-    def _choose_walker(self) -> bool:
-        """Ask the choice what to show; a new walker starts at once (nothing on screen, or the
-        user chose another seed) or when the walk on screen has ended (its loop's end). True if
-        a walker was re-simulated (this takes a while: ~0.25 s for a 6 s demo walk)."""
+    def _choose_walker(self, now: int) -> None:
+        """Ask the choice what to show and prepare it (re-simulated in the helper thread: ~0.2 s
+        for a 6 s walk on an idle machine, seconds on a busy one); it starts at once if nothing is
+        on screen or the user chose another seed, else when the walk on screen has ended (its
+        loop's end, or once the simulation is done if that is later)."""
         walk = self._walk
         ended = walk is None or walk.walked()
         candidate = self._choice.pick(ended)
-        if candidate is not None:
-            urdf, frames = walk_frames(self.config, list(candidate.loci), self.frame_every)
-            self.stats.walkers += 1
-            if walk is None or not ended:
-                self._start_walk(urdf, frames, candidate)
-            else:
-                self._next_walk = (urdf, frames, candidate)
-        walk = self._walk
-        if (
-            self._next_walk is not None
-            and walk is not None
-            and walk.walked()
-            and self.clock() >= walk.loop_end_ns
-        ):
-            self._start_walk(*self._next_walk)
-        return candidate is not None
+        if candidate is not None:  # a newer choice replaces one still being prepared
+            if self._next_walk is not None:
+                self._next_walk[1].cancel()
+            future = self._simulator.submit(walk_frames, self.config, list(candidate.loci), self.frame_every)
+            future.add_done_callback(lambda _: self._wake.set())
+            self._next_walk = (candidate, future, walk is None or not ended)
+        if self._next_walk is None or not self._next_walk[1].done():
+            return
+        candidate, future, at_once = self._next_walk
+        if future.cancelled():
+            self._next_walk = None
+            return
+        if future.exception() is not None:  # not retried: the walker on screen stays
+            self._next_walk = None
+            raise RuntimeError(f"re-simulating {candidate.key}: {future.exception()!r}")
+        if at_once or walk is None or (walk.walked() and now >= walk.loop_end_ns):
+            self._next_walk = None
+            self._start_walk(*future.result(), candidate, now)
 
-    def _start_walk(self, urdf: str, frames: list[WalkFrame], candidate: Candidate) -> None:
+    def _start_walk(self, urdf: str, frames: list[WalkFrame], candidate: Candidate, now: int) -> None:
         from foxglove import Parameter
 
-        self._walk = WalkLoop(urdf, frames, self.clock(), pause_s=self.pause_s)
-        self._next_walk = None
+        self._walk = WalkLoop(urdf, frames, now, pause_s=self.pause_s)
+        self.stats.walkers += 1
         text = f"seed={candidate.seed} generation={candidate.generation} fitness={candidate.fitness!r}"
         self.controls.set_walker(text)
         self._server.publish_parameter_values([Parameter(LIVE_WALKER, value=text)])
