@@ -236,9 +236,15 @@ class LiveView:
             channel.log(message.cdr, log_time=log_ns)
             self.stats.messages_logged += 1
 
+    def _holding(self) -> bool:
+        """The walk on screen has ended and its successor is still being simulated: its last
+        pose stays (the simulation's end wakes the thread)."""
+        walk, upcoming = self._walk, self._next_walk
+        return walk is not None and walk.walked() and upcoming is not None and not upcoming[2]
+
     def _next_due_ns(self) -> int | None:
         times = [self._results.next_due_ns()]
-        if self._walk is not None:
+        if self._walk is not None and not self._holding():
             times.append(self._walk.next_due_ns())
         return min((t for t in times if t is not None), default=None)
 
