@@ -6,7 +6,7 @@ generation: ``/evolve/best``, ``/evolve/generation`` and ``/evolve/progress`` at
 ``/evolve/results`` spread out (:mod:`~ppdw_evolve.live.pacing`, 10 Hz); the same bytes the log
 gets, stamped with the wall clock. ``/replay/robot_description``, ``/replay/joint_states``,
 ``/replay/tf``: one walker walking in a loop at real time, re-simulated here (in a helper thread,
-while the walk on screen goes on); which one, and when it changes, is
+while the walk on screen goes on; each frame serialized when it is due); which one, and when it changes, is
 :mod:`~ppdw_evolve.live.choice` (a newer best waits for the walk on screen to end; one seed at a
 time, ``live_seed``). So
 ``docs/foxglove/ppdw_run_layout.json`` works live as on the file.
@@ -42,7 +42,7 @@ from ppdw_evolve.live.pacing import Pacer
 from ppdw_evolve.live.walk_loop import REPLAY_PREFIX, WalkLoop
 from ppdw_evolve.mcap.run_recorder import RUN_TOPICS, generation_messages, walk_frames
 from ppdw_evolve.mcap.schema import ros2msg_schema
-from ppdw_evolve.mcap.walk_replay import ReplayMessage, WalkFrame, replay_topics
+from ppdw_evolve.mcap.walk_replay import ReplayMessage, replay_topics
 
 _LOG = logging.getLogger(__name__)
 
@@ -336,7 +336,7 @@ class LiveView:
         if candidate is not None:  # a newer choice replaces one still being prepared
             if self._next_walk is not None:
                 self._next_walk[1].cancel()
-            future = self._simulator.submit(walk_frames, self.config, list(candidate.loci), self.frame_every)
+            future = self._simulator.submit(self._prepare, candidate)
             future.add_done_callback(lambda _: self._wake.set())
             self._next_walk = (candidate, future, walk is None or not ended)
         if self._next_walk is None or not self._next_walk[1].done():
@@ -350,12 +350,18 @@ class LiveView:
             raise RuntimeError(f"re-simulating {candidate.key}: {future.exception()!r}")
         if at_once or walk is None or (walk.walked() and now >= walk.loop_end_ns):
             self._next_walk = None
-            self._start_walk(*future.result(), candidate, now)
+            self._start_walk(future.result(), candidate, now)
 
-    def _start_walk(self, urdf: str, frames: list[WalkFrame], candidate: Candidate, now: int) -> None:
+    def _prepare(self, candidate: Candidate) -> WalkLoop:
+        """The candidate's walk, re-simulated and ready to loop (the helper thread)."""
+        urdf, frames = walk_frames(self.config, list(candidate.loci), self.frame_every)
+        return WalkLoop(urdf, frames, 0, pause_s=self.pause_s)
+
+    def _start_walk(self, walk: WalkLoop, candidate: Candidate, now: int) -> None:
         from foxglove import Parameter
 
-        self._walk = WalkLoop(urdf, frames, now, pause_s=self.pause_s)
+        walk.begin(now)
+        self._walk = walk
         self.stats.walkers += 1
         text = f"seed={candidate.seed} generation={candidate.generation} fitness={candidate.fitness!r}"
         self.controls.set_walker(text)

@@ -22,8 +22,8 @@ what players flag as a high-frequency topic); and LAST in the file the progress 
 marker of a complete generation. Then the chunk is flushed (and fsynced), so a crash loses at
 most the generation being written. Replays follow each other in log time (each starts 1 s after
 the previous one ends), so the log time of a message is a replay timeline, not the wall-clock
-time it was computed: a log plays longer than its run took (a demo run of ~20 s makes a timeline
-of ~100 s). With `all_episodes` every genome's walk is replayed (a paper-scale run would be
+time it was computed: the demo's 16 generations of 6 s walks make ~109 s of log however long the
+run took. With `all_episodes` every genome's walk is replayed (a paper-scale run would be
 ~75 GB; off by default).
 
 On resume (:class:`RunRecorder` on a folder with files): unfinished files are repaired

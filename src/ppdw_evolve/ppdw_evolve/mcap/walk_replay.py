@@ -167,34 +167,59 @@ def replay_topics(prefix: str = "") -> tuple[str, str, str]:
     return f"{base}/robot_description", f"{base}/joint_states", f"{base}/tf"
 
 
+def description_message(urdf_xml: str, stamp_ns: int, prefix: str = "") -> ReplayMessage:
+    """The ``{prefix}/robot_description`` message (std_msgs/String: the URDF) at ``stamp_ns``."""
+    from rclpy.serialization import serialize_message
+    from std_msgs.msg import String
+
+    return ReplayMessage(
+        replay_topics(prefix)[0], STRING_TYPE, serialize_message(String(data=urdf_xml)), stamp_ns
+    )
+
+
+def frame_messages(
+    frame: WalkFrame, transforms: list[tuple[str, str, Pose]], stamp_ns: int, prefix: str = ""
+) -> list[ReplayMessage]:
+    """One frame's ``joint_states`` and ``tf`` (``transforms`` = :func:`frame_transforms` of it),
+    header stamps and log times ``stamp_ns``."""
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import JointState
+
+    _, js_topic, tf_topic = replay_topics(prefix)
+    js = JointState()
+    js.header.stamp.sec, js.header.stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
+    js.name = list(frame.joint_names)
+    js.position = [float(v) for v in frame.positions]
+    js.velocity = [float(v) for v in frame.velocities]
+    js.effort = [float(v) for v in frame.efforts]
+    return [
+        ReplayMessage(js_topic, JOINT_STATE_TYPE, serialize_message(js), stamp_ns),
+        ReplayMessage(tf_topic, TF_TYPE, tf_message_cdr(transforms, stamp_ns), stamp_ns),
+    ]
+
+
+def walk_transforms(urdf_xml: str, frames: list[WalkFrame]) -> list[list[tuple[str, str, Pose]]]:
+    """Every frame's transforms (:func:`frame_transforms`), after checking the URDF and every
+    frame: ValueError on bad input (nothing is returned half-built)."""
+    root, parents = urdf_link_parents(urdf_xml)
+    for frame in frames:
+        _check(frame)
+    transforms = [frame_transforms(frame, parents) for frame in frames]
+    if frames and frames[0].root_link != root:
+        _LOG.warning("frames use root link %r, the URDF's root is %r", frames[0].root_link, root)
+    return transforms
+
+
 def walk_replay_messages(
     urdf_xml: str, frames: list[WalkFrame], start_ns: int, prefix: str = ""
 ) -> list[ReplayMessage]:
     """The messages of one walk, in time order: ``robot_description`` at ``start_ns``, then per frame
     ``joint_states`` and ``tf`` at ``start_ns + t_s`` (ns since the epoch; header stamps too).
     ValueError on bad input (nothing is returned half-built)."""
-    from rclpy.serialization import serialize_message
-    from sensor_msgs.msg import JointState
-    from std_msgs.msg import String
-
-    root, parents = urdf_link_parents(urdf_xml)
-    for frame in frames:
-        _check(frame)
-    transforms = [frame_transforms(frame, parents) for frame in frames]  # all checked before building
-    if frames and frames[0].root_link != root:
-        _LOG.warning("frames use root link %r, the URDF's root is %r", frames[0].root_link, root)
-    desc_topic, js_topic, tf_topic = replay_topics(prefix)
-    out = [ReplayMessage(desc_topic, STRING_TYPE, serialize_message(String(data=urdf_xml)), start_ns)]
+    transforms = walk_transforms(urdf_xml, frames)
+    out = [description_message(urdf_xml, start_ns, prefix)]
     for frame, frame_tf in zip(frames, transforms, strict=True):
-        stamp_ns = int(start_ns + round(frame.t_s * 1e9))
-        js = JointState()
-        js.header.stamp.sec, js.header.stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
-        js.name = list(frame.joint_names)
-        js.position = [float(v) for v in frame.positions]
-        js.velocity = [float(v) for v in frame.velocities]
-        js.effort = [float(v) for v in frame.efforts]
-        out.append(ReplayMessage(js_topic, JOINT_STATE_TYPE, serialize_message(js), stamp_ns))
-        out.append(ReplayMessage(tf_topic, TF_TYPE, tf_message_cdr(frame_tf, stamp_ns), stamp_ns))
+        out += frame_messages(frame, frame_tf, int(start_ns + round(frame.t_s * 1e9)), prefix)
     return out
 
 
