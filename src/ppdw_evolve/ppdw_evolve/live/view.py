@@ -5,10 +5,8 @@ Channels: the topics of the run's MCAP log with the log's schemas (name ``pkg/ms
 generation: ``/evolve/best``, ``/evolve/generation`` and ``/evolve/progress`` at once, its
 ``/evolve/results`` spread out (:mod:`~ppdw_evolve.live.pacing`, 10 Hz); the same bytes the log
 gets, stamped with the wall clock. ``/replay/robot_description``, ``/replay/joint_states``,
-``/replay/tf``: one walker walking in a loop at real time, re-simulated here (in a helper thread,
-while the walk on screen goes on; each frame serialized when it is due); which one, and when it changes, is
-:mod:`~ppdw_evolve.live.choice` (a newer best waits for the walk on screen to end; one seed at a
-time, ``live_seed``). So
+``/replay/tf``: one walker walking in a loop at real time (:mod:`~ppdw_evolve.live.screen`: a
+newer best waits for the walk on screen to end; one seed at a time, ``live_seed``). So
 ``docs/foxglove/ppdw_run_layout.json`` works live as on the file.
 
 Server capabilities: ``time`` (the server's clock, broadcast at every step of the view's thread,
@@ -30,17 +28,17 @@ import queue
 import threading
 import time
 from collections.abc import Callable
-from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
 
 from ppdw_sim.config import ExperimentConfig
 
-from ppdw_evolve.live.choice import FOLLOW_BEST, Candidate, WalkerChoice
+from ppdw_evolve.live.choice import FOLLOW_BEST, WalkerChoice
 from ppdw_evolve.live.controls import LIVE_WALKER, Controls
 from ppdw_evolve.live.pacing import Pacer
-from ppdw_evolve.live.walk_loop import REPLAY_PREFIX, WalkLoop
-from ppdw_evolve.mcap.run_recorder import RUN_TOPICS, generation_messages, walk_frames
+from ppdw_evolve.live.screen import Screen
+from ppdw_evolve.live.walk_loop import REPLAY_PREFIX
+from ppdw_evolve.mcap.run_recorder import RUN_TOPICS, generation_messages
 from ppdw_evolve.mcap.schema import ros2msg_schema
 from ppdw_evolve.mcap.walk_replay import ReplayMessage, replay_topics
 
@@ -136,10 +134,9 @@ class LiveView:
         self.linger_s = linger_s
         self.clock = clock
         self.stats = LiveStats()
-        self._choice = WalkerChoice(list(range(config.ga.seeds)) if seeds is None else seeds, live_seed)
-        self.controls = Controls(
-            self._choice.seeds, self._choice.live_seed, self._choice.check, self._wake_up
-        )
+        choice = WalkerChoice(list(range(config.ga.seeds)) if seeds is None else seeds, live_seed)
+        self.controls = Controls(choice.seeds, choice.live_seed, choice.check, self._wake_up)
+        self._screen = Screen(config, choice, frame_every, pause_s, self._wake_up, self._walker_started)
         self._results: Pacer[ReplayMessage] = Pacer(results_interval_s, max(3.0, results_interval_s))
         self._queue: queue.Queue = queue.Queue(maxsize=queue_size)
         self._queue_lock = threading.Lock()
@@ -152,10 +149,6 @@ class LiveView:
         self._context: Any = None
         self._channels: dict[str, Any] = {}
         self._thread: threading.Thread | None = None
-        self._walk: WalkLoop | None = None
-        self._simulator = ThreadPoolExecutor(max_workers=1, thread_name_prefix="ppdw-live-sim")
-        self._next_walk: tuple[Candidate, Future, bool] | None = None
-        """The walker being prepared: candidate, its simulation, whether it starts at once."""
         self._last_best: ReplayMessage | None = None
 
     @property
@@ -204,7 +197,7 @@ class LiveView:
         if self._thread is not None:
             self._thread.join(timeout=5.0)
             self._thread = None
-        self._simulator.shutdown(wait=False, cancel_futures=True)
+        self._screen.close()
         if self._subscriptions > 0 and self.linger_s > 0:
             time.sleep(self.linger_s)  # the SDK has no flush: let the outboxes send the last generation
         for channel in self._channels.values():
@@ -236,16 +229,8 @@ class LiveView:
             channel.log(message.cdr, log_time=log_ns)
             self.stats.messages_logged += 1
 
-    def _holding(self) -> bool:
-        """The walk on screen has ended and its successor is still being simulated: its last
-        pose stays (the simulation's end wakes the thread)."""
-        walk, upcoming = self._walk, self._next_walk
-        return walk is not None and walk.walked() and upcoming is not None and not upcoming[2]
-
     def _next_due_ns(self) -> int | None:
-        times = [self._results.next_due_ns()]
-        if self._walk is not None and not self._holding():
-            times.append(self._walk.next_due_ns())
+        times = (self._results.next_due_ns(), self._screen.next_due_ns())
         return min((t for t in times if t is not None), default=None)
 
     def _run(self) -> None:
@@ -290,20 +275,20 @@ class LiveView:
     def _step(self) -> None:
         now = self._tick()  # before this step's messages, which are stamped <= it
         self._drain(now)
-        if self.controls.live_seed != self._choice.live_seed:
-            self._choice.select(self.controls.live_seed)  # checked by the controls already
+        choice = self._screen.choice
+        if self.controls.live_seed != choice.live_seed:
+            choice.select(self.controls.live_seed)  # checked by the controls already
         for reason in self.controls.take_refusals():
             self._status(f"live view: {reason}")
-        self._choose_walker(now)
-        self._resend_late(now)
-        walk = self._walk
-        # the next walker is still being simulated when the walk on screen ends: hold its last pose
-        holding = (
-            walk is not None and walk.walked() and self._next_walk is not None and not self._next_walk[2]
-        )
-        if walk is not None and not holding:
-            for message in walk.due(now):
+        with self._resend_lock:
+            resend, self._resend = self._resend, set()
+        if resend & {DESCRIPTION_TOPIC, TF_TOPIC, JOINT_STATES_TOPIC}:  # the body before its frames
+            for message in self._screen.late_subscriber(now):
                 self._log(message, message.log_ns)
+        if "/evolve/best" in resend and self._last_best is not None:
+            self._log(self._last_best, now)
+        for message in self._screen.step(now):
+            self._log(message, message.log_ns)
         for message in self._results.due(now):
             self._log(message, now)
 
@@ -313,57 +298,10 @@ class LiveView:
         _LOG.warning("%s", text)
         self._server.publish_status(text, StatusLevel.Warning)
 
-    def _resend_late(self, now: int) -> None:
-        """What a client that just subscribed would otherwise wait for: the walker's body and pose
-        (before anything that refers to its frames), the last best genome."""
-        with self._resend_lock:
-            resend, self._resend = self._resend, set()
-        if resend & {DESCRIPTION_TOPIC, TF_TOPIC, JOINT_STATES_TOPIC} and self._walk is not None:
-            self._log(self._walk.description(), now)
-            for message in self._walk.last_pose:
-                self._log(message, message.log_ns)
-        if "/evolve/best" in resend and self._last_best is not None:
-            self._log(self._last_best, now)
-
-    def _choose_walker(self, now: int) -> None:
-        """Ask the choice what to show and prepare it (re-simulated in the helper thread: ~0.2 s
-        for a 6 s walk on an idle machine, seconds on a busy one); it starts at once if nothing is
-        on screen or the user chose another seed, else when the walk on screen has ended (its
-        loop's end, or once the simulation is done if that is later)."""
-        walk = self._walk
-        ended = walk is None or walk.walked()
-        candidate = self._choice.pick(ended)
-        if candidate is not None:  # a newer choice replaces one still being prepared
-            if self._next_walk is not None:
-                self._next_walk[1].cancel()
-            future = self._simulator.submit(self._prepare, candidate)
-            future.add_done_callback(lambda _: self._wake.set())
-            self._next_walk = (candidate, future, walk is None or not ended)
-        if self._next_walk is None or not self._next_walk[1].done():
-            return
-        candidate, future, at_once = self._next_walk
-        if future.cancelled():
-            self._next_walk = None
-            return
-        if future.exception() is not None:  # not retried: the walker on screen stays
-            self._next_walk = None
-            raise RuntimeError(f"re-simulating {candidate.key}: {future.exception()!r}")
-        if at_once or walk is None or (walk.walked() and now >= walk.loop_end_ns):
-            self._next_walk = None
-            self._start_walk(future.result(), candidate, now)
-
-    def _prepare(self, candidate: Candidate) -> WalkLoop:
-        """The candidate's walk, re-simulated and ready to loop (the helper thread)."""
-        urdf, frames = walk_frames(self.config, list(candidate.loci), self.frame_every)
-        return WalkLoop(urdf, frames, 0, pause_s=self.pause_s)
-
-    def _start_walk(self, walk: WalkLoop, candidate: Candidate, now: int) -> None:
+    def _walker_started(self, text: str) -> None:
         from foxglove import Parameter
 
-        walk.begin(now)
-        self._walk = walk
         self.stats.walkers += 1
-        text = f"seed={candidate.seed} generation={candidate.generation} fitness={candidate.fitness!r}"
         self.controls.set_walker(text)
         self._server.publish_parameter_values([Parameter(LIVE_WALKER, value=text)])
 
@@ -378,5 +316,4 @@ class LiveView:
                 self._last_best = message
         self._results.push(results, now)
         self.stats.generations_streamed += 1
-        self._choice.offer(int(record.seed), int(record.best_generation), float(record.best_result["fitness"]),
-                           [float(x) for x in record.best_loci])  # fmt: skip
+        self._screen.offer(record)
