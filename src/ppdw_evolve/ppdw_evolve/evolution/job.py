@@ -63,6 +63,8 @@ class JobSettings:
     """dask over TLS: a certificate the CA signed (PEM)."""
     tls_key_file: str = ""
     """dask over TLS: the certificate's private key (PEM, mode 0600); empty = appended to tls_cert_file."""
+    live_seed: int = -1
+    """The seed whose best walker the live view shows first; -1 = the run's best (any seed)."""
 
 
 def check_settings(s: JobSettings) -> TlsFiles | None:
@@ -258,7 +260,7 @@ class EvolveJob:
         from ppdw_evolve.live.view import LiveError, LiveView
 
         try:
-            self.live = LiveView(self.config, self.s.live_port)
+            self.live = LiveView(self.config, self.s.live_port, seeds=self.seeds, live_seed=self.s.live_seed)
             self.live.start()
         except (LiveError, ValueError) as exc:
             self.live = None
