@@ -257,9 +257,9 @@ def test_a_custom_x_axis_comes_from_its_own_topic_and_pairs_with_its_y_values(ru
 def body_frames() -> dict[str, set[str]]:
     """Every body config's TF frames (its URDF links and ``world``), from the project's own code."""
     from ppdw_evolve.mcap.walk_replay import urdf_link_parents
-    from ppdw_sim.config import ConfigError, load_config
-    from ppdw_sim.families import decode_for
-    from ppdw_sim.urdf import to_urdf
+    from ppdw_sim.experiment.config import ConfigError, load_config
+    from ppdw_sim.description.families import decode_for
+    from ppdw_sim.description.urdf import to_urdf
 
     out = {}
     for path in sorted((REPO / "configs").glob("*.yaml")):

@@ -292,7 +292,7 @@ def test_both_subprotocol_offers_of_current_apps_connect_the_legacy_one_alone_is
     Foxglove's app the new one; a client offering only ``foxglove.websocket.v1`` (the default of
     ``@foxglove/ws-protocol``, Lichtblick <= 1.22.0) gets HTTP 400 (docs/foxglove.md)."""
     from ppdw_evolve.live.view import LiveView
-    from ppdw_sim.config import load_config
+    from ppdw_sim.experiment.config import load_config
 
     view = LiveView(load_config(REPO / "configs" / "demo.yaml"), free_port(), linger_s=0)
     view.start()
@@ -328,7 +328,7 @@ def test_a_newer_best_waits_for_the_walk_to_end_and_live_seed_picks_the_seed():
     not seed 0's better one; a bad value is refused with a status line and changes nothing."""
     from ppdw_evolve.live.view import LiveView
     from ppdw_evolve.mcap.run_recorder import walk_frames
-    from ppdw_sim.config import load_config
+    from ppdw_sim.experiment.config import load_config
 
     config = load_config(REPO / "configs" / "demo.yaml").with_overrides(duration_s=0.6, seeds=2)
     loci = np.random.default_rng(3).integers(-100, 101, size=(3, 10)) / 100.0

@@ -158,3 +158,19 @@ def test_every_registered_engine_is_one_folder_with_its_engine_object():
         assert module == f"ppdw_sim.engines.{name}"
         assert (SIM / "engines" / name / "__init__.py").is_file()
         assert importlib.import_module(module).ENGINE.name == name
+
+
+@pytest.mark.parametrize("pkg", PACKAGES)
+def test_every_module_imports(pkg):
+    """No module imports a path that does not exist (e.g. a module moved by a refactor)."""
+    import importlib
+
+    base = REPO / "src" / pkg
+    failed = {}
+    for path in sorted((base / pkg).rglob("*.py")):
+        name = ".".join(path.relative_to(base).with_suffix("").parts).removesuffix(".__init__")
+        try:
+            importlib.import_module(name)
+        except Exception as exc:  # noqa: BLE001 - collect every failure, name it
+            failed[name] = f"{type(exc).__name__}: {exc}"
+    assert not failed, failed

@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 
-from ppdw_sim.config import ExperimentConfig
+from ppdw_sim.experiment.config import ExperimentConfig
 
 from ppdw_evolve.live.choice import Candidate, WalkerChoice
 from ppdw_evolve.live.walk_loop import WalkLoop

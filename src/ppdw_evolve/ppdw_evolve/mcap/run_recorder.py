@@ -79,8 +79,14 @@ GENERATIONS_METADATA = "ppdw_generations"
 instead of decoding every marker)."""
 
 
+REPLAY_STEP_S = 0.01
+"""The time unit of a replay's frame_every (s): the paper's time step."""
+
+
 def walk_frames(config: ExperimentConfig, loci: list[float], frame_every: int) -> tuple[str, list[WalkFrame]]:
-    """URDF and frames (every `frame_every` steps) of one re-simulated walk."""
+    """URDF and frames of one re-simulated walk: a frame every `frame_every` x REPLAY_STEP_S of
+    simulated time (4: 25 Hz), whatever the config's time step (a finer step gets more steps per frame)."""
+    every = max(1, round(frame_every * REPLAY_STEP_S / config.physics.timestep_s))
     spec = decode_for(config, loci)
     names = [j.name for j in spec.movable_joints]
     frames: list[WalkFrame] = []
@@ -89,7 +95,7 @@ def walk_frames(config: ExperimentConfig, loci: list[float], frame_every: int) -
         frames.append(WalkFrame(t_s, names, q.tolist(), dq.tolist(), tau.tolist(), world.link_frame_poses(),
                                 spec.root.name))  # fmt: skip
 
-    Episode(spec, config).run(on_frame=grab, frame_every=frame_every)
+    Episode(spec, config).run(on_frame=grab, frame_every=every)
     return to_urdf(spec), frames
 
 
