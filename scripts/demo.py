@@ -13,7 +13,8 @@
 
 Every step runs the installed executables (what `ros2 run` starts). The demo starts afresh: it
 deletes its own old outputs first (results/demo.sqlite, results/demo_best, logs/demo,
-reports/demo), since `evolve` and `record` never overwrite a log (they refuse instead).
+reports/demo), since `evolve` and `record` never overwrite a log (they refuse instead). Every step
+gets SIGTERM if the demo dies (even by kill -9), so none outlives it.
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+
+from ppdw_sim.lifeline import die_with_parent
 
 REPO = Path(__file__).resolve().parents[1]
 DEMO_CONFIG = "configs/bottle_ppdw.yaml"
@@ -42,7 +45,7 @@ def exe(pkg: str, name: str) -> str:
 def run(cmd: list[str], **kw) -> subprocess.CompletedProcess:
     """Run a step, echoing it; stop the demo on failure."""
     print("\n$ " + " ".join(cmd), flush=True)
-    proc = subprocess.run(cmd, cwd=REPO, **kw)
+    proc = subprocess.run(cmd, cwd=REPO, preexec_fn=die_with_parent(), **kw)
     if proc.returncode != 0:
         sys.exit(f"demo: step failed with exit code {proc.returncode}: {' '.join(cmd)}")
     return proc
@@ -91,7 +94,7 @@ def main() -> None:
     recorder = subprocess.Popen(
         [exe("ppdw_evolve", "record"), "--ros-args", "-p", f"output:={servo_log}",
          "-p", "topics:=['/joint_commands', '/joint_states']"],
-        cwd=REPO,
+        cwd=REPO, preexec_fn=die_with_parent(),
     )  # fmt: skip
     try:
         time.sleep(2.0)

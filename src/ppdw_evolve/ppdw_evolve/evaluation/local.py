@@ -2,7 +2,9 @@
 runs in-process).
 
 The pool's worker functions are module-level so that the ``spawn`` start method can pickle them;
-each worker process holds the config and evaluation function from its initializer.
+each worker process holds the config and evaluation function from its initializer, and ends as
+soon as this process is gone, even after a kill -9 (``ppdw_sim.lifeline.watch_parent``; the pool's
+resource tracker then ends too).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+from ppdw_sim.lifeline import watch_parent
 
 from ppdw_evolve.evaluation.base import (
     EvalFn,
@@ -31,7 +34,8 @@ from ppdw_evolve.evaluation.batch import Batch, FutureTracker
 _WORKER_STATE: dict[str, Any] = {}
 
 
-def _init_worker(config: Any, fn: EvalFn) -> None:
+def _init_worker(config: Any, fn: EvalFn, parent_pid: int) -> None:
+    watch_parent(parent_pid)
     _WORKER_STATE["config"] = config
     _WORKER_STATE["fn"] = fn
 
@@ -80,7 +84,7 @@ class LocalEvaluator(Evaluator):
                 max_workers=self.workers,
                 mp_context=multiprocessing.get_context(self._start_method),
                 initializer=_init_worker,
-                initargs=(self.config, self.eval_fn),
+                initargs=(self.config, self.eval_fn, os.getpid()),
             )
         return self._pool
 

@@ -3,12 +3,11 @@ process starts for itself, and what the backend knows of each node (:class:`SimW
 
 Spawned nodes run in namespaces ``/ppdw_eval_<evolve pid>_<i>`` (so another evolve process on the
 machine leaves them alone, :func:`started_by_another_evolve`) and get SIGTERM if the evolve process
-dies, through PR_SET_PDEATHSIG.
+dies, through PR_SET_PDEATHSIG (``ppdw_sim.lifeline.die_with_parent``).
 """
 
 from __future__ import annotations
 
-import ctypes
 import logging
 import os
 import signal
@@ -17,20 +16,12 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ppdw_sim.lifeline import die_with_parent
+
 from ppdw_evolve.evaluation.base import EvaluationError
 from ppdw_evolve.evaluation.tasks import TaskKey
 
 log = logging.getLogger(__name__)
-PR_SET_PDEATHSIG = 1
-try:  # loaded here, not in the child: between fork and exec only the prctl call runs
-    _LIBC: ctypes.CDLL | None = ctypes.CDLL("libc.so.6", use_errno=True)
-except OSError:
-    _LIBC = None
-
-
-def _die_with_parent() -> None:  # runs in the child between fork and exec
-    if _LIBC is not None:
-        _LIBC.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
 
 
 def sim_executable() -> Path:
@@ -68,7 +59,7 @@ def spawn_sims(n: int, config_path: str, procs: list[subprocess.Popen]) -> dict[
         ns = f"/{tag}_{i}"
         cmd = [str(exe), "--ros-args", "-r", f"__ns:={ns}", "-p", f"config:={config_path}",
                "-p", "joint_state_rate:=0.0", "--log-level", "warn"]  # fmt: skip
-        proc = subprocess.Popen(cmd, preexec_fn=_die_with_parent, stdin=subprocess.DEVNULL)
+        proc = subprocess.Popen(cmd, preexec_fn=die_with_parent(), stdin=subprocess.DEVNULL)
         procs.append(proc)
         out[f"{ns}/sim"] = proc
     log.info("started %d sim node(s): %s", n, ", ".join(out))

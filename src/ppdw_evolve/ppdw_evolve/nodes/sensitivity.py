@@ -6,10 +6,13 @@ distances, Table 8 classes) from one single-actuator results database per settin
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
+
+from ppdw_sim.lifeline import watch_parent
 
 from ppdw_evolve.report.data import SINGLE_ACTUATOR_BODY, load_run
 from ppdw_evolve.report.sensitivity import markdown_tables, random_completion, summarize
@@ -41,7 +44,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     summaries = [summarize(r) for r in runs]
     randoms = {}
     if args.random:
-        with ProcessPoolExecutor(args.workers) as pool:
+        with ProcessPoolExecutor(args.workers, initializer=watch_parent, initargs=(os.getpid(),)) as pool:
             futures = {
                 r.config.name: pool.submit(random_completion, r.config, args.random, args.random_seed)
                 for r in runs

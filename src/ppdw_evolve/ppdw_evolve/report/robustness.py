@@ -25,6 +25,7 @@ import concurrent.futures as cf
 import logging
 import math
 import multiprocessing
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -33,6 +34,7 @@ import numpy as np
 from ppdw_sim.config import ConfigError, ExperimentConfig, config_from_dict
 from ppdw_sim.episode import Episode
 from ppdw_sim.families import decode_for
+from ppdw_sim.lifeline import watch_parent
 
 log = logging.getLogger(__name__)
 
@@ -193,7 +195,10 @@ def _run_all(jobs: list[tuple[dict, list[float]]], workers: int) -> list[dict]:
     if workers <= 1 or len(jobs) <= 1:
         return [evaluate_variant(c, loci) for c, loci in jobs]
     ctx = multiprocessing.get_context("spawn")
-    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+    pool = cf.ProcessPoolExecutor(  # the workers end with this process, even after a kill -9
+        max_workers=workers, mp_context=ctx, initializer=watch_parent, initargs=(os.getpid(),)
+    )
+    with pool:
         return list(pool.map(evaluate_variant, *zip(*jobs, strict=True)))
 
 

@@ -2,7 +2,8 @@
 
 Children run in their own session (process group) with DDS kept on loopback
 (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST unless already set); :meth:`Proc.stop` sends SIGINT to the
-group, then SIGTERM, then SIGKILL, so nothing is left behind.
+group, then SIGTERM, then SIGKILL, so nothing is left behind; if this process dies first (even
+by kill -9) they get SIGTERM from the kernel (``ppdw_sim.lifeline.die_with_parent``).
 """
 
 from __future__ import annotations
@@ -16,6 +17,8 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import IO
+
+from ppdw_sim.lifeline import die_with_parent
 
 PACKAGES = ("ppdw_servo_bridge", "ppdw_sim")
 
@@ -71,6 +74,7 @@ class Proc:
             stdout=subprocess.PIPE if pipe_stdout else self._log,
             stderr=self._log,
             start_new_session=True,
+            preexec_fn=die_with_parent(),
         )
 
     @property
