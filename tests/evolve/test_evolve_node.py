@@ -168,7 +168,12 @@ def robust_demo_config(tmp: Path) -> Path:
 def test_sim_node_killed_mid_run_loses_nothing(tmp_path, robust):
     """A sim node killed with genomes running and queued: they are re-dispatched and the database
     equals the sequential local run's (robust: each re-dispatched genome keeps its batch's
-    conditions, both seeds' condition sets on the same nodes)."""
+    conditions, both seeds' condition sets on the same nodes).
+
+    Deterministic: /ext_a is the only node until it is stopped (SIGSTOP) after the first committed
+    generation, so the evolve node holds genomes on it (later generations are still to come); /ext_b
+    is started and the test waits until the evolve node has taken it on; only then is /ext_a
+    killed. Its genomes can only complete on /ext_b, through a re-queue."""
     longer = ("-p", "generations:=10", "-p", "population:=10")
     if robust:
         longer = (
@@ -182,27 +187,33 @@ def test_sim_node_killed_mid_run_loses_nothing(tmp_path, robust):
     ref = run_evolve(tmp_path / "ref" / "run.sqlite", "-p", "backend:=local", "-p", "workers:=1",
                      "-p", "concurrent_seeds:=1", *longer)  # fmt: skip
     assert ref.returncode == 0, ref.stderr
-    sims = [start_sim("/ext_a", tmp_path / "a.log"), start_sim("/ext_b", tmp_path / "b.log")]
+    sims = [start_sim("/ext_a", tmp_path / "a.log")]
     db = tmp_path / "run.sqlite"
     lines: list[str] = []
+
+    def wait_line(needle: str, after: int = 0, timeout_s: float = 90.0) -> int:
+        """Index of the first output line from ``after`` on that holds ``needle`` (fails if none)."""
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline and proc.poll() is None:
+            found = next((i for i, x in enumerate(lines[after:], after) if needle in x), None)
+            if found is not None:
+                return found
+            time.sleep(0.02)
+        raise AssertionError(f"no line with {needle!r}: " + "".join(lines))
+
     try:
         cmd = evolve_cmd(
-            db, "-p", "backend:=ros", "-p", "episode_timeout_s:=5.0", "-p", "discover_s:=5.0", *longer
+            db, "-p", "backend:=ros", "-p", "episode_timeout_s:=5.0", "-p", "discover_s:=60.0", *longer
         )
         proc = subprocess.Popen(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         reader = threading.Thread(target=lambda: lines.extend(proc.stdout), daemon=True)
         reader.start()
-        # DDS may show a node started earlier to a new participant only seconds later: wait until
-        # the evolve node uses /ext_a, let it work one more generation, then kill /ext_a.
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline and not any("/ext_a/sim" in line for line in lines):
-            time.sleep(0.05)
-        seen = len(lines)
-        while time.monotonic() < deadline and not any(" gen " in line for line in lines[seen:]):
-            time.sleep(0.02)
-        assert proc.poll() is None, "".join(lines)
+        wait_line(" gen ", wait_line("/ext_a/sim"))  # /ext_a alone committed a generation; more follow
+        sims[0].send_signal(signal.SIGSTOP)  # the genomes sent to it from now on stay there
+        sims.append(start_sim("/ext_b", tmp_path / "b.log"))
+        wait_line("sim node /ext_b/sim joined")
         sims[0].kill()
-        proc.wait(timeout=120)
+        proc.wait(timeout=180)
         reader.join(5)
         out = "".join(lines)
         assert proc.returncode == 0, out
@@ -218,6 +229,7 @@ def test_sim_node_killed_mid_run_loses_nothing(tmp_path, robust):
     finally:
         for s in sims:
             if s.poll() is None:
+                s.send_signal(signal.SIGCONT)
                 s.send_signal(signal.SIGINT)
                 try:
                     s.wait(5)
@@ -273,14 +285,40 @@ def test_sigint_stops_sims_and_keeps_committed(tmp_path):
         assert store.last_generation(0) is not None
 
 
-@pytest.mark.timeout(120)
+def spin_until(executor, done, timeout_s: float, proc: subprocess.Popen | None = None) -> bool:
+    """Spin ``executor`` until ``done()`` (True) or ``timeout_s`` passes (False); also stops early
+    (False) if ``proc`` exits first."""
+    deadline = time.monotonic() + timeout_s
+    while not done():
+        if time.monotonic() > deadline or (proc is not None and proc.poll() is not None):
+            return done()
+        executor.spin_once(timeout_sec=0.05)
+    return True
+
+
+def pair(msg) -> tuple[int, int]:
+    """(seed, generation) of a ~/progress message."""
+    values = {kv.key: kv.value for kv in msg.values}
+    return int(values["seed"]), int(values["generation"])
+
+
+@pytest.mark.timeout(240)
 def test_progress_and_best_topics(tmp_path):
+    """Every generation's ~/progress and ~/best reach a subscriber, and a subscriber that joins in
+    the middle of the run gets the earlier ones too (transient-local, latched).
+
+    No luck involved: the run cannot start before the probe is matched (the ros backend waits for a
+    sim node, which the probe starts only once it sees the evolve node's publishers), and the late
+    subscription joins while the only sim node is stopped (SIGSTOP), so the run waits for it."""
     import rclpy
     from diagnostic_msgs.msg import DiagnosticStatus
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from std_msgs.msg import Float64MultiArray
 
+    latched = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)  # fmt: skip
     ctx = Context()
     rclpy.init(context=ctx)
     node = rclpy.create_node(f"progress_probe_{os.getpid()}", context=ctx)
@@ -288,27 +326,56 @@ def test_progress_and_best_topics(tmp_path):
     executor.add_node(node)
     progress: list[DiagnosticStatus] = []
     best: list[Float64MultiArray] = []
-    node.create_subscription(DiagnosticStatus, "/evolve/progress", progress.append, 100)
-    node.create_subscription(Float64MultiArray, "/evolve/best", best.append, 100)
+    late: list[DiagnosticStatus] = []
+    late_best: list[Float64MultiArray] = []
+    subs = [node.create_subscription(DiagnosticStatus, "/evolve/progress", progress.append, latched),
+            node.create_subscription(Float64MultiArray, "/evolve/best", best.append, latched)]  # fmt: skip
+    sim = None
+    cmd = evolve_cmd(tmp_path / "run.sqlite", "-p", "backend:=ros", "-p", "discover_s:=120.0",
+                     "-p", "episode_timeout_s:=120.0", "-p", "generations:=6")  # fmt: skip
+    proc = subprocess.Popen(cmd, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    lines: list[str] = []
+    threading.Thread(target=lambda: lines.extend(proc.stdout), daemon=True).start()
     try:
-        proc = subprocess.Popen(evolve_cmd(tmp_path / "run.sqlite", "-p", "backend:=local", "-p", "workers:=1",
-                                           "-p", "generations:=6"), cwd=REPO,
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
-        deadline = time.monotonic() + 90
-        while proc.poll() is None and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
-        for _ in range(20):
-            executor.spin_once(timeout_sec=0.05)
-        assert proc.returncode == 0
+        matched = spin_until(executor, lambda: all(s.get_publisher_count() > 0 for s in subs), 90, proc)
+        assert matched, "the evolve node's publishers never matched: " + "".join(lines)
+        sim = start_sim("/probe_sim", tmp_path / "sim.log")  # now the run can start
+        assert spin_until(executor, lambda: len(progress) >= 3, 120, proc), "".join(lines)
+        sim.send_signal(signal.SIGSTOP)  # the run waits for its results
+        spin_until(executor, lambda: False, 0.5)  # what was in flight arrives
+        before = {pair(m) for m in progress}
+        before_best = {m.layout.dim[0].label for m in best}
+        node.create_subscription(DiagnosticStatus, "/evolve/progress", late.append, latched)
+        node.create_subscription(Float64MultiArray, "/evolve/best", late_best.append, latched)
+        got_history = spin_until(
+            executor,
+            lambda: {pair(m) for m in late} >= before and {m.layout.dim[0].label for m in late_best} >= before_best,
+            60,
+        )
+        sim.send_signal(signal.SIGCONT)
+        assert got_history, (before, [pair(m) for m in late], before_best, late_best)
+        assert proc.wait(timeout=120) == 0, "".join(lines)
+        every = [(s, g) for s in (0, 1) for g in range(6)]
+        assert spin_until(executor, lambda: len(progress) >= len(every) and len(best) >= len(every), 30)
     finally:
+        if sim is not None:
+            sim.send_signal(signal.SIGCONT)
+            sim.send_signal(signal.SIGINT)
+            try:
+                sim.wait(10)
+            except subprocess.TimeoutExpired:
+                sim.kill()
+        if proc.poll() is None:
+            proc.kill()
         executor.shutdown()
         node.destroy_node()
         rclpy.shutdown(context=ctx)
-    assert progress, "no ~/progress message"
+    assert sorted(pair(m) for m in progress) == every  # each generation exactly once
     last = {kv.key: kv.value for kv in progress[-1].values}
     assert {"seed", "generation", "best", "mean", "evals_per_s", "eta_s"} <= set(last)
     assert "evals/s" in progress[-1].message and "ETA" in progress[-1].message
-    assert best and len(best[-1].data) == 10 and "fitness=" in best[-1].layout.dim[0].label
+    assert len(best) == len(every) and all(len(m.data) == 10 for m in best)
+    assert all("fitness=" in m.layout.dim[0].label for m in best)
 
 
 @pytest.mark.timeout(300)

@@ -13,6 +13,7 @@ per genome), the best genome so far (`/evolve/best`, std_msgs/Float64MultiArray)
 generation's best walker re-simulated with the same code (`/replay/robot_description`,
 `/replay/joint_states`, `/replay/tf`: Foxglove's 3D panel shows it walking), and LAST the progress
 line (`/evolve/progress`, diagnostic_msgs/DiagnosticStatus): the marker of a complete generation.
+Both status topics carry the evolve node's own QoS offer (:data:`STATUS_OFFER`, latched).
 Then the chunk is flushed (and fsynced), so a crash loses at most the generation being written.
 Replays follow each other in log time (each starts after the previous one ends), so the log time
 of a message is a replay timeline, not the wall-clock time it was computed. With `all_episodes`
@@ -44,6 +45,7 @@ from ppdw_sim.urdf import to_urdf
 from ppdw_evolve.mcap.reader import RecordStream, is_finished, iter_decoded, scan
 from ppdw_evolve.mcap.recorder import Recorder
 from ppdw_evolve.mcap.repair import RUN_METADATA, TORN_METADATA, RepairResult, repair_all
+from ppdw_evolve.mcap.schema import QosOffer
 from ppdw_evolve.mcap.walk_replay import ReplayMessage, WalkFrame, write_walk_replay
 
 _LOG = logging.getLogger(__name__)
@@ -52,6 +54,9 @@ STATUS_TYPE = "diagnostic_msgs/msg/DiagnosticStatus"
 ARRAY_TYPE = "std_msgs/msg/Float64MultiArray"
 STRING_TYPE = "std_msgs/msg/String"
 MARKER_TOPIC = "/evolve/progress"
+STATUS_OFFER = QosOffer(depth=100, durability="transient_local")
+"""The evolve node's QoS on ``/evolve/progress`` and ``/evolve/best`` (reliable, latched: a late
+subscriber gets the last 100 messages of each), recorded as the log's offer for those topics."""
 GENERATIONS_METADATA = "ppdw_generations"
 """Written when a file is closed: ``pairs`` = the file's "seed:generation" list (read on resume
 instead of decoding every marker)."""
@@ -226,6 +231,8 @@ class RunRecorder:
         if self.recorder is None:
             self.recorder = Recorder(self.folder / f"{self.name}.mcap", compression="zstd",
                                      start_index=self._next_index, metadata={RUN_METADATA: self._identity})  # fmt: skip
+            self.recorder.add_topic(MARKER_TOPIC, STATUS_TYPE, [STATUS_OFFER])
+            self.recorder.add_topic("/evolve/best", ARRAY_TYPE, [STATUS_OFFER])
         rec = self.recorder
         fitness = [float(r["fitness"]) for r in record.results]
         order = range(len(fitness)) if self.all_episodes else [int(np.argmax(fitness))]

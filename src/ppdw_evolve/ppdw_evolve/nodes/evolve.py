@@ -4,7 +4,9 @@ in SQLite, exports each seed's best genome, and reports progress on ROS topics.
 Topics: `~/progress` (diagnostic_msgs/DiagnosticStatus: name "seed S", message = the progress
 line, values seed/generation/generations/best/mean/worst/best_so_far/evals_per_s/eta_s) and
 `~/best` (std_msgs/Float64MultiArray: the best loci so far; layout.dim[0].label holds
-"seed=S generation=G fitness=F").
+"seed=S generation=G fitness=F"). Both are reliable and transient-local (latched) with depth 100
+(``mcap.run_recorder.STATUS_OFFER``): a subscriber that joins late still gets the last 100 of each.
+Before exiting the node waits (up to 2 s) until every matched subscriber has acknowledged them.
 
 With ``live_port`` (0 = off) a Foxglove WebSocket server on 127.0.0.1 streams the run while it
 goes on (:mod:`ppdw_evolve.live.view`).
@@ -24,10 +26,13 @@ from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from ppdw_sim.config import ENGINES
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.duration import Duration
 from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayout
 
 from ppdw_evolve.evolution.job import EvolveJob, JobError, JobSettings
+from ppdw_evolve.mcap.run_recorder import STATUS_OFFER
 
 BACKENDS = ("ros", "local", "dask")
 INTERRUPTED = "evolve: interrupted: the last committed generation is kept; resume with resume:=true"
@@ -73,8 +78,13 @@ class EvolveNode(Node):
             "live_port", 0, d(description="Foxglove WebSocket live view on 127.0.0.1:<port>; 0 = off")
         )
         self.add_on_set_parameters_callback(self._on_set)
-        self.progress_pub = self.create_publisher(DiagnosticStatus, "~/progress", 10)
-        self.best_pub = self.create_publisher(Float64MultiArray, "~/best", 10)
+        latched = QoSProfile(
+            depth=STATUS_OFFER.depth,
+            reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        )
+        self.progress_pub = self.create_publisher(DiagnosticStatus, "~/progress", latched)
+        self.best_pub = self.create_publisher(Float64MultiArray, "~/best", latched)
 
     def _on_set(self, params) -> SetParametersResult:
         for p in params:
@@ -109,6 +119,17 @@ class EvolveNode(Node):
         msg.hardware_id = "ppdw_evolve"
         msg.values = [KeyValue(key=k, value=str(getattr(info, k))) for k in keys]
         self.progress_pub.publish(msg)
+
+    def wait_for_acks(self, timeout_s: float = 2.0) -> None:
+        """Wait until every matched subscriber has acknowledged the status topics (at most ``timeout_s``
+        in all), so the last generation's messages are not lost when the process exits."""
+        for pub in (self.progress_pub, self.best_pub):
+            if not self.context.ok():
+                return
+            try:
+                pub.wait_for_all_acked(Duration(seconds=timeout_s / 2))
+            except Exception:  # the context went down meanwhile (Ctrl-C): nothing to wait for
+                return
 
     def publish_best(self, seed: int, generation: int, fitness: float, loci: list[float]) -> None:
         """The best genome so far."""
@@ -196,6 +217,7 @@ def main(args: list[str] | None = None) -> None:
     finally:
         if job is not None:
             job.close()
+        node.wait_for_acks()
         rclpy.try_shutdown()
         executor.shutdown(timeout_sec=1.0)
         spinner.join(timeout=2.0)
