@@ -349,7 +349,10 @@ def test_progress_and_best_topics(tmp_path):
         node.create_subscription(Float64MultiArray, "/evolve/best", late_best.append, latched)
         got_history = spin_until(
             executor,
-            lambda: {pair(m) for m in late} >= before and {m.layout.dim[0].label for m in late_best} >= before_best,
+            lambda: (
+                {pair(m) for m in late} >= before
+                and {m.layout.dim[0].label for m in late_best} >= before_best
+            ),
             60,
         )
         sim.send_signal(signal.SIGCONT)
