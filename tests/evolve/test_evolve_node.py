@@ -255,6 +255,20 @@ def test_bad_parameters_refused(tmp_path, extra, needle):
     assert "Traceback" not in proc.stderr
 
 
+@pytest.mark.timeout(120)
+def test_unknown_parameters_refused_with_the_nearest_name(tmp_path):
+    """A misspelled parameter used to be ignored (the run took the config's generations, exit 0)."""
+    db = tmp_path / "x.sqlite"
+    proc = run_evolve(db, "-p", "generatons:=3", "-p", "xyzzy:=1", "-p", "backend:=local", timeout=60)
+    out = proc.stderr + proc.stdout
+    assert proc.returncode == 2, out
+    lines = [x for x in out.splitlines() if "unknown parameter" in x]
+    assert len(lines) == 1, out
+    assert "unknown parameters 'generatons' (did you mean 'generations'?), 'xyzzy'; valid: " in lines[0]
+    assert "Traceback" not in out
+    assert not db.exists() and not (tmp_path / "best").exists()
+
+
 def committed(db) -> bool:
     """True once seed 0 has a committed generation in the database (False while it does not exist)."""
     if not db.exists():

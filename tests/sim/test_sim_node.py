@@ -274,6 +274,16 @@ def test_bad_genomes_are_refused_with_the_reason_and_the_node_keeps_working(grap
     assert without_episode(after) == without_episode(before)
 
 
+def test_an_unknown_parameter_is_refused_with_the_nearest_name_and_the_node_keeps_working(graph):
+    ns = ns_of(graph, 1)
+    r = graph.set(ns, "genom", [0.1] * 10)
+    assert not r.successful
+    assert r.reason == "unknown parameter 'genom' (did you mean 'genome'?)"
+    assert graph.sims[ns].proc.poll() is None
+    res = graph.run_episode(ns, PPDW_BIPED_WALKER)
+    assert "fitness" in res, res
+
+
 def test_one_genome_is_queued_while_busy_and_more_are_refused(graph):
     ns = ns_of(graph, 0)
     assert graph.set(ns, "realtime", True, Parameter.Type.BOOL).successful

@@ -18,6 +18,7 @@ request.
 from __future__ import annotations
 
 import json
+import sys
 import threading
 import time
 
@@ -35,11 +36,12 @@ from ppdw_sim.episode import Episode
 from ppdw_sim.evaluate import evaluate_loci, robust_result
 from ppdw_sim.evaluate_cli import result_record
 from ppdw_sim.families import decode_for
+from ppdw_sim.node_parameters import StrictParameters, UnknownParameterError
 from ppdw_sim.perturbation import Condition
 from ppdw_sim.urdf import to_urdf
 
 
-class SimNode(Node):
+class SimNode(StrictParameters, Node):
     """Evaluates one genome at a time; publishes joint_states, robot_description and ~/result."""
 
     def __init__(self) -> None:
@@ -80,6 +82,7 @@ class SimNode(Node):
             50.0,
             ParameterDescriptor(description="joint_states rate in Hz of sim time; 0 = off"),
         )
+        self.refuse_unknown_overrides()
         config_path = self.get_parameter("config").value
         if config_path:
             try:
@@ -226,9 +229,14 @@ def parse_conditions(text: object) -> list[Condition]:
 
 
 def main(args: list[str] | None = None) -> None:
-    """Spin the sim node until Ctrl-C / SIGTERM."""
+    """Spin the sim node until Ctrl-C / SIGTERM; exit status 2 for an undeclared parameter."""
     rclpy.init(args=args)
-    node = SimNode()
+    try:
+        node = SimNode()
+    except UnknownParameterError as exc:
+        rclpy.logging.get_logger("sim").error(str(exc))
+        rclpy.try_shutdown()
+        sys.exit(2)
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -33,12 +33,13 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayou
 
 from ppdw_evolve.evolution.job import EvolveJob, JobError, JobSettings
 from ppdw_evolve.mcap.run_recorder import STATUS_OFFER
+from ppdw_evolve.nodes.node_main import StrictParameters, UnknownParameterError
 
 BACKENDS = ("ros", "local", "dask")
 INTERRUPTED = "evolve: interrupted: the last committed generation is kept; resume with resume:=true"
 
 
-class EvolveNode(Node):
+class EvolveNode(StrictParameters, Node):
     """Maps parameters and topics onto :class:`~ppdw_evolve.evolution.job.EvolveJob`."""
 
     def __init__(self) -> None:
@@ -77,6 +78,7 @@ class EvolveNode(Node):
         self.declare_parameter(
             "live_port", 0, d(description="Foxglove WebSocket live view on 127.0.0.1:<port>; 0 = off")
         )
+        self.refuse_unknown_overrides()  # before anything is created
         self.add_on_set_parameters_callback(self._on_set)
         latched = QoSProfile(
             depth=STATUS_OFFER.depth,
@@ -178,10 +180,16 @@ def validate_parameter(name: str, value) -> str | None:
 
 
 def main(args: list[str] | None = None) -> None:
-    """Run the job once; exit status 0 on success, 2 on bad input, 130 on Ctrl-C."""
+    """Run the job once; exit status 0 on success, 2 on bad input (also an undeclared parameter),
+    130 on Ctrl-C."""
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     rclpy.init(args=args)
-    node = EvolveNode()
+    try:
+        node = EvolveNode()
+    except UnknownParameterError as exc:  # nothing is written: the job has not started
+        rclpy.logging.get_logger("evolve").error(str(exc))
+        rclpy.try_shutdown()
+        sys.exit(2)
     executor = SingleThreadedExecutor()
     executor.add_node(node)
 

@@ -2,8 +2,10 @@
 message-type import and the number check of parameter values.
 
 SIGINT/SIGTERM (rclpy's handlers turn them into ExternalShutdownException, or a failure inside a
-call once the context is gone) are a normal stop; a startup error of the given kinds is one log
-line and exit code 2; anything else while the context is alive is a real bug and propagates.
+call once the context is gone) are a normal stop; a startup error of the given kinds, a bad
+parameter value or a parameter the node does not declare (the nodes are
+``ppdw_sim.node_parameters.StrictParameters``) is one log line and exit code 2; anything else while
+the context is alive is a real bug and propagates.
 """
 
 from __future__ import annotations
@@ -14,13 +16,23 @@ from collections.abc import Callable
 from typing import Any, TypeVar
 
 import rclpy
+from ppdw_sim.node_parameters import StrictParameters, UnknownParameterError
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 N = TypeVar("N", bound=Node)
+__all__ = [
+    "PARAMETER_ERRORS",
+    "StrictParameters",
+    "UnknownParameterError",
+    "import_message_type",
+    "is_number",
+    "run_node",
+]
 PARAMETER_ERRORS = (
     rclpy.exceptions.InvalidParameterValueException,
     rclpy.exceptions.InvalidParameterTypeException,
+    UnknownParameterError,  # StrictParameters.refuse_unknown_overrides: an undeclared name given
 )
 
 

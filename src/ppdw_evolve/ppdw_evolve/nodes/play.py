@@ -30,7 +30,7 @@ from rclpy.task import Future
 
 from ppdw_evolve.mcap.reader import RawMessage, iter_raw_messages, part_paths, scan
 from ppdw_evolve.mcap.schema import parse_offered_qos_profiles
-from ppdw_evolve.nodes.node_main import import_message_type, is_number, run_node
+from ppdw_evolve.nodes.node_main import StrictParameters, import_message_type, is_number, run_node
 
 _LOG = logging.getLogger("ppdw_play")
 
@@ -78,7 +78,7 @@ _CHECKS: dict[str, tuple[Callable[[Any], bool], str]] = {
 }
 
 
-class PlayNode(Node):
+class PlayNode(StrictParameters, Node):
     """Publishes one recording; parameters: topics, rate, loop, wait_for_subscribers, start_delay_s."""
 
     def __init__(self, path: str) -> None:
@@ -93,6 +93,7 @@ class PlayNode(Node):
                     description=description, read_only=read_only, dynamic_typing=is_number(default)
                 ),
             )
+        self.refuse_unknown_overrides()
         self._rate = float(self.get_parameter("rate").value)
         self._rate_changed = False
         self._stop = threading.Event()

@@ -30,7 +30,7 @@ from rclpy.validate_full_topic_name import validate_full_topic_name
 from ppdw_evolve.mcap.recorder import COMPRESSIONS, Recorder, part_path
 from ppdw_evolve.mcap.repair import repair
 from ppdw_evolve.mcap.schema import QosOffer
-from ppdw_evolve.nodes.node_main import import_message_type, is_number, run_node
+from ppdw_evolve.nodes.node_main import StrictParameters, import_message_type, is_number, run_node
 
 
 def qos_offer(profile: QoSProfile) -> QosOffer:
@@ -122,7 +122,7 @@ def _hidden(topic: str) -> bool:
     return any(part.startswith("_") for part in topic.split("/"))
 
 
-class RecordNode(Node):
+class RecordNode(StrictParameters, Node):
     """Records topics to MCAP; parameters are described in docs/nodes.md."""
 
     def __init__(self, context: rclpy.context.Context | None = None) -> None:
@@ -140,6 +140,7 @@ class RecordNode(Node):
                     description=description, read_only=name != "topics", dynamic_typing=dynamic
                 ),
             )
+        self.refuse_unknown_overrides()  # before any file is touched
         output = self.get_parameter("output").value or time.strftime(
             "logs/record_%Y%m%d_%H%M%S.mcap", time.gmtime()
         )

@@ -76,6 +76,7 @@ class BridgeNode(ManagedNode):
         for joint in joints:
             for key, default in JOINT_DEFAULTS.items():
                 self._declare(f"{joint}.{key}", key, default, key in DYNAMIC_JOINT_KEYS)
+        self.refuse_unknown_overrides()  # e.g. a joint block for a joint not in `joints`
         try:
             cfg = bridge_config(self._values())
         except ValueError as exc:

@@ -51,6 +51,7 @@ class GaitPlayerNode(ManagedNode):
                 description='["sim_joint:physical_joint", ...]; unset = identity', read_only=True
             ),
         )
+        self.refuse_unknown_overrides()
         try:
             entries = self.get_parameter("joint_map").value
         except ParameterUninitializedException:

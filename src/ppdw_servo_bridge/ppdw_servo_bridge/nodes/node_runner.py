@@ -2,7 +2,10 @@
 
 rclpy's default signal handlers turn SIGINT and SIGTERM into an ExternalShutdownException out of
 spin; the node's ``close()`` then runs (the bridge sends its safe pose: the serial port needs no
-ROS context). A :class:`StartupError` is a configuration problem reported as one clear log line.
+ROS context). A :class:`StartupError` is a configuration problem reported as one clear log line
+(exit status 1); so is a parameter the node does not declare: every :class:`ManagedNode` is a
+``ppdw_sim.node_parameters.StrictParameters`` and calls ``refuse_unknown_overrides()`` once its
+parameters are declared (a later ``set_parameters`` with an unknown name is refused with the reason).
 """
 
 from __future__ import annotations
@@ -10,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import rclpy
+from ppdw_sim.node_parameters import StrictParameters, UnknownParameterError
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.task import Future
@@ -19,8 +23,9 @@ class StartupError(RuntimeError):
     """The node cannot start (bad parameters, missing port): exit with this message, no traceback."""
 
 
-class ManagedNode(Node):
-    """A Node with a ``finished`` future (set it to end main) and a ``close()`` hook."""
+class ManagedNode(StrictParameters, Node):
+    """A Node with a ``finished`` future (set it to end main), a ``close()`` hook, and undeclared
+    parameters refused (``refuse_unknown_overrides()`` at the end of the declarations)."""
 
     def __init__(self, name: str, **kwargs) -> None:
         super().__init__(name, **kwargs)
@@ -42,7 +47,7 @@ def run(factory: Callable[[], ManagedNode], name: str, args: list[str] | None = 
         executor.add_node(node)
         executor.spin_until_future_complete(node.finished)
         code = node.exit_code
-    except StartupError as exc:
+    except (StartupError, UnknownParameterError) as exc:
         rclpy.logging.get_logger(name).fatal(str(exc))
         code = 1
     except (KeyboardInterrupt, ExternalShutdownException):
