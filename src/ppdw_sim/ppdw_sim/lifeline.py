@@ -3,8 +3,9 @@
 Two ways, for the two kinds of children:
 
 * a child this process starts with ``subprocess.Popen`` (the evolve node's ``sim`` nodes, the
-  servo demo's nodes): ``preexec_fn=die_with_parent()`` asks the kernel (Linux ``prctl``
-  PR_SET_PDEATHSIG) to send it SIGTERM when its parent dies. The kernel sends it when the
+  servo demo's nodes): ``preexec_fn=die_with_parent(sig)`` asks the kernel (Linux ``prctl``
+  PR_SET_PDEATHSIG) to send it ``sig`` (default SIGTERM) when its parent dies. SIGTERM relies on
+  the child's handler (rclpy's, for a node), which can miss it; SIGKILL cannot be missed. The kernel sends it when the
   *thread* that started the child ends, so start such children from a thread that lives as long
   as they should (the main thread);
 * a child whose start another library controls (a ``multiprocessing`` pool worker, whose parent

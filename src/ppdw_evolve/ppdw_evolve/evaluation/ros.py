@@ -4,7 +4,7 @@ each node's `~/result`.
 Nodes named `sim` already in the graph are used, except the ones another evolve process started
 for itself (namespace ``/ppdw_eval_<its pid>_<i>``: two runs on one machine never share nodes);
 with none, `workers` installed `sim` executables are started, each in its own namespace, and
-stopped on close (they also get SIGTERM if this process
+stopped on close (they also get SIGKILL if this process
 dies, through PR_SET_PDEATHSIG). Each node gets up to ``per_node`` genomes at once (the one it
 runs and the one it holds queued, so the round trip of a result overlaps the next episode);
 several batches (``submit``) share the nodes in submission order. A node that disappears or passes

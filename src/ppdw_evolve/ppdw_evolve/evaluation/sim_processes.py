@@ -2,8 +2,11 @@
 process starts for itself, and what the backend knows of each node (:class:`SimWorker`).
 
 Spawned nodes run in namespaces ``/ppdw_eval_<evolve pid>_<i>`` (so another evolve process on the
-machine leaves them alone, :func:`started_by_another_evolve`) and get SIGTERM if the evolve process
-dies, through PR_SET_PDEATHSIG (``ppdw_sim.lifeline.die_with_parent``).
+machine leaves them alone, :func:`started_by_another_evolve`) and get SIGKILL from the kernel if the
+evolve process dies, through PR_SET_PDEATHSIG (``ppdw_sim.lifeline.die_with_parent``). SIGKILL, not
+SIGTERM: a node that serves one evolve process has nothing to finish once it is gone, and rclpy's
+SIGTERM handling can miss a signal (a sim node was seen to stay in its wait set after one, once in
+about 40 kills under load), so its end must not depend on a handler.
 """
 
 from __future__ import annotations
@@ -59,7 +62,7 @@ def spawn_sims(n: int, config_path: str, procs: list[subprocess.Popen]) -> dict[
         ns = f"/{tag}_{i}"
         cmd = [str(exe), "--ros-args", "-r", f"__ns:={ns}", "-p", f"config:={config_path}",
                "-p", "joint_state_rate:=0.0", "--log-level", "warn"]  # fmt: skip
-        proc = subprocess.Popen(cmd, preexec_fn=die_with_parent(), stdin=subprocess.DEVNULL)
+        proc = subprocess.Popen(cmd, preexec_fn=die_with_parent(signal.SIGKILL), stdin=subprocess.DEVNULL)
         procs.append(proc)
         out[f"{ns}/sim"] = proc
     log.info("started %d sim node(s): %s", n, ", ".join(out))
