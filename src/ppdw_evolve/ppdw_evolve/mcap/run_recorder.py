@@ -25,7 +25,8 @@ marker of a complete generation. Then the chunk is flushed (and fsynced), so a c
 most the generation being written. Replays follow each other in log time (each starts 1 s after
 the previous one ends), so the log time of a message is a replay timeline, not the wall-clock
 time it was computed: the demo's 16 generations of 6 s walks make ~109 s of log however long the
-run took. With `all_episodes` every genome's walk is replayed (a paper-scale run would be
+run took. Both status topics carry the evolve node's own QoS offer (:data:`STATUS_OFFER`,
+latched). With `all_episodes` every genome's walk is replayed (a paper-scale run would be
 ~75 GB; off by default).
 
 On resume (:class:`RunRecorder` on a folder with files): unfinished files are repaired
@@ -55,6 +56,7 @@ from ppdw_evolve.mcap.bag import write_bag_metadata
 from ppdw_evolve.mcap.reader import RecordStream, is_finished, iter_decoded, scan
 from ppdw_evolve.mcap.recorder import Recorder
 from ppdw_evolve.mcap.repair import RUN_METADATA, TORN_METADATA, RepairResult, repair_all
+from ppdw_evolve.mcap.schema import QosOffer
 from ppdw_evolve.mcap.walk_replay import ReplayMessage, WalkFrame, write_walk_replay
 
 _LOG = logging.getLogger(__name__)
@@ -74,6 +76,10 @@ RUN_TOPICS: dict[str, str] = {
     MARKER_TOPIC: STATUS_TYPE,
 }
 """Topic -> type of everything a run's log holds (the live view streams the same)."""
+
+STATUS_OFFER = QosOffer(depth=100, durability="transient_local")
+"""The evolve node's QoS on ``/evolve/progress`` and ``/evolve/best`` (reliable, latched: a late
+subscriber gets the last 100 messages of each), recorded as the log's offer for those topics."""
 GENERATIONS_METADATA = "ppdw_generations"
 """Written when a file is closed: ``pairs`` = the file's "seed:generation" list (read on resume
 instead of decoding every marker)."""
@@ -262,6 +268,8 @@ class RunRecorder:
         if self.recorder is None:
             self.recorder = Recorder(self.folder / f"{self.name}.mcap", compression="zstd",
                                      start_index=self._next_index, metadata={RUN_METADATA: self._identity})  # fmt: skip
+            self.recorder.add_topic(MARKER_TOPIC, STATUS_TYPE, [STATUS_OFFER])
+            self.recorder.add_topic("/evolve/best", ARRAY_TYPE, [STATUS_OFFER])
         rec = self.recorder
         fitness = [float(r["fitness"]) for r in record.results]
         order = range(len(fitness)) if self.all_episodes else [int(np.argmax(fitness))]

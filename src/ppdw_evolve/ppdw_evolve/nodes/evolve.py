@@ -4,7 +4,9 @@ in SQLite, exports each seed's best genome, and reports progress on ROS topics.
 Topics: `~/progress` (diagnostic_msgs/DiagnosticStatus: name "seed S", message = the progress
 line, values seed/generation/generations/best/mean/worst/best_so_far/evals_per_s/eta_s) and
 `~/best` (std_msgs/Float64MultiArray: the best loci so far; layout.dim[0].label holds
-"seed=S generation=G fitness=F").
+"seed=S generation=G fitness=F"). Both are reliable and transient-local (latched) with depth 100
+(``mcap.run_recorder.STATUS_OFFER``): a subscriber that joins late still gets the last 100 of each.
+Before exiting the node waits (up to 2 s) until every matched subscriber has acknowledged them.
 
 With ``live_port`` (0 = off) a Foxglove WebSocket server on 127.0.0.1 streams the run while it
 goes on (:mod:`ppdw_evolve.live.view`).
@@ -23,19 +25,23 @@ import yaml
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from ppdw_sim.experiment.config import ENGINES
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayout
 
 from ppdw_evolve.evaluation.tls import SCHEMES
 from ppdw_evolve.evolution.job import EvolveJob, JobError, JobSettings, check_settings
+from ppdw_evolve.mcap.run_recorder import STATUS_OFFER
+from ppdw_evolve.nodes.node_main import StrictParameters, UnknownParameterError
 
 BACKENDS = ("ros", "local", "dask")
 TLS_FILES = ("tls_ca_file", "tls_cert_file", "tls_key_file")
 INTERRUPTED = "evolve: interrupted: the last committed generation is kept; resume with resume:=true"
 
 
-class EvolveNode(Node):
+class EvolveNode(StrictParameters, Node):
     """Maps parameters and topics onto :class:`~ppdw_evolve.evolution.job.EvolveJob`."""
 
     def __init__(self) -> None:
@@ -94,9 +100,15 @@ class EvolveNode(Node):
             -1,
             d(description="live view: the seed whose best walker is shown; -1 = the run's best"),
         )
+        self.refuse_unknown_overrides()  # before anything is created
         self.add_on_set_parameters_callback(self._on_set)
-        self.progress_pub = self.create_publisher(DiagnosticStatus, "~/progress", 10)
-        self.best_pub = self.create_publisher(Float64MultiArray, "~/best", 10)
+        latched = QoSProfile(
+            depth=STATUS_OFFER.depth,
+            reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        )
+        self.progress_pub = self.create_publisher(DiagnosticStatus, "~/progress", latched)
+        self.best_pub = self.create_publisher(Float64MultiArray, "~/best", latched)
 
     def _on_set(self, params) -> SetParametersResult:
         for p in params:
@@ -133,6 +145,17 @@ class EvolveNode(Node):
         msg.hardware_id = "ppdw_evolve"
         msg.values = [KeyValue(key=k, value=str(getattr(info, k))) for k in keys]
         self.progress_pub.publish(msg)
+
+    def wait_for_acks(self, timeout_s: float = 2.0) -> None:
+        """Wait until every matched subscriber has acknowledged the status topics (at most ``timeout_s``
+        in all), so the last generation's messages are not lost when the process exits."""
+        for pub in (self.progress_pub, self.best_pub):
+            if not self.context.ok():
+                return
+            try:
+                pub.wait_for_all_acked(Duration(seconds=timeout_s / 2))
+            except Exception:  # the context went down meanwhile (Ctrl-C): nothing to wait for
+                return
 
     def publish_best(self, seed: int, generation: int, fitness: float, loci: list[float]) -> None:
         """The best genome so far."""
@@ -189,10 +212,16 @@ def validate_parameter(name: str, value) -> str | None:
 
 
 def main(args: list[str] | None = None) -> None:
-    """Run the job once; exit status 0 on success, 2 on bad input, 130 on Ctrl-C."""
+    """Run the job once; exit status 0 on success, 2 on bad input (also an undeclared parameter),
+    130 on Ctrl-C."""
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     rclpy.init(args=args)
-    node = EvolveNode()
+    try:
+        node = EvolveNode()
+    except UnknownParameterError as exc:  # nothing is written: the job has not started
+        rclpy.logging.get_logger("evolve").error(str(exc))
+        rclpy.try_shutdown()
+        sys.exit(2)
     executor = SingleThreadedExecutor()
     executor.add_node(node)
 
@@ -228,6 +257,7 @@ def main(args: list[str] | None = None) -> None:
     finally:
         if job is not None:
             job.close()
+        node.wait_for_acks()
         rclpy.try_shutdown()
         executor.shutdown(timeout_sec=1.0)
         spinner.join(timeout=2.0)
