@@ -72,7 +72,7 @@ async def _session(url: str, timeout_s: float, read: bool, out: Received, stop: 
     try:
         subscriptions: dict[int, str] = {}
         deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
+        while time.monotonic() < deadline and not stop.is_set():
             now = time.monotonic()
             while pending and subscribed_at is not None and now >= subscribed_at + pending[0][0]:
                 await ws.send(json.dumps(pending.pop(0)[1]))
@@ -120,12 +120,14 @@ async def _session(url: str, timeout_s: float, read: bool, out: Received, stop: 
 
 
 def watch(url: str, timeout_s: float, read: bool = True, stop: threading.Event | None = None,
-          subprotocols: list[str] | None = None, requests: list[tuple[float, dict]] = ()) -> Received:  # fmt: skip
+          subprotocols: list[str] | None = None, requests: list[tuple[float, dict]] = (),
+          out: Received | None = None) -> Received:  # fmt: skip
     """Connect (retrying up to ``timeout_s``), subscribe to every advertised channel, and collect
     messages until the server closes the connection or ``timeout_s`` passes. ``read=False``: after
     subscribing, stop reading (the socket stays open and unread until ``stop`` is set or the
-    timeout). ``requests``: JSON ops sent ``(seconds after subscribing, op)``."""
-    out = Received()
+    timeout). ``requests``: JSON ops sent ``(seconds after subscribing, op)``. ``stop`` also ends a
+    reading session; ``out`` (default: a new one) fills as messages arrive, for a caller to poll."""
+    out = Received() if out is None else out
     try:
         asyncio.run(
             _session(url, timeout_s, read, out, stop or threading.Event(), subprotocols, list(requests))

@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 import yaml
 from conftest import REPO, executable
-from foxglove_ws import LEGACY_SUBPROTOCOL, SUBPROTOCOL, handshake, watch
+from foxglove_ws import LEGACY_SUBPROTOCOL, SUBPROTOCOL, Received, handshake, watch
 from mcap.records import Schema
 from mcap_ros2.decoder import DecoderFactory
 from rclpy.serialization import deserialize_message
@@ -252,17 +252,17 @@ def test_live_view_thread_never_waits_for_a_stuck_client():
         assert view.stats.generations_dropped == 0  # the queue (1000) never filled: the thread kept up
         wait_for(lambda: view.stats.walkers == 1)  # re-simulated after the generations are streamed
         assert view.stats.errors == 0
-        reader: dict = {}
-        reading = threading.Thread(target=lambda: reader.update(got=watch(view.url, 10)))
-        reading.start()
-        time.sleep(3.0)  # let it subscribe and see the walker loop
+        got, done_reading = Received(), threading.Event()
+        reading = threading.Thread(target=lambda: watch(view.url, 60, stop=done_reading, out=got))
+        reading.start()  # a new client subscribes and sees the walker loop (waits for it, not for time)
+        wait_for(lambda: any(topic == "/replay/tf" for topic, _, _ in list(got.messages)), 45)
     finally:
         view.close()
         stop.set()
         thread.join(30)
+    done_reading.set()
     reading.join(15)
     assert stuck["got"].channels
-    assert any(topic == "/replay/tf" for topic, _, _ in reader["got"].messages)
 
 
 def test_bad_live_port_is_refused(tmp_path):
