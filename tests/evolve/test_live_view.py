@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 import yaml
 from conftest import REPO, executable
-from foxglove_ws import LEGACY_SUBPROTOCOL, SUBPROTOCOL, Received, handshake, watch
+from foxglove_ws import LEGACY_SUBPROTOCOL, SUBPROTOCOL, handshake, watch
 from mcap.records import Schema
 from mcap_ros2.decoder import DecoderFactory
 from rclpy.serialization import deserialize_message
@@ -252,21 +252,19 @@ def test_live_view_thread_never_waits_for_a_stuck_client():
         assert view.stats.generations_dropped == 0  # the queue (1000) never filled: the thread kept up
         wait_for(lambda: view.stats.walkers == 1)  # re-simulated after the generations are streamed
         assert view.stats.errors == 0
-        # the stuck client leaves; a new one subscribes and sees the walker loop (waits for it, not
-        # for time). While the stuck client stayed, a new reader got no /replay/tf in 2 of 2 full
-        # suite runs (not reproduced alone): an open question about the SDK's per-client outbox.
-        stop.set()
-        thread.join(30)
-        got, done_reading = Received(), threading.Event()
-        reading = threading.Thread(target=lambda: watch(view.url, 60, stop=done_reading, out=got))
-        reading.start()
-        wait_for(lambda: any(topic == "/replay/tf" for topic, _, _ in list(got.messages)), 45)
+        # a new client subscribes and sees the walker loop. With a 4-message outbox the server may
+        # drop a client whose control queue (advertise, time, status) fills before it reads, as it
+        # drops the stuck one; apps reconnect, and so does this reader, until it sees the walker.
+        deadline, tries, seen = time.monotonic() + 45, 0, False
+        while not seen and time.monotonic() < deadline:
+            got = watch(view.url, 5)
+            tries += 1
+            seen = any(topic == "/replay/tf" for topic, _, _ in got.messages)
+        assert seen, f"no /replay/tf in {tries} connections (last: closed={got.closed}, error={got.error})"
     finally:
         view.close()
         stop.set()
         thread.join(30)
-    done_reading.set()
-    reading.join(15)
     assert stuck["got"].channels
 
 
