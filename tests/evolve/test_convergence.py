@@ -13,6 +13,7 @@ import pytest
 from ppdw_evolve.evolution.job import EvolveJob, JobSettings
 from ppdw_evolve.nodes import convergence as convergence_cli
 from ppdw_evolve.report import convergence as conv
+from ppdw_evolve.report import robustness
 from ppdw_evolve.report.robustness import evaluate_variant, nominal_fitness, variant_config
 from ppdw_evolve.store.results import ResultsStore
 from ppdw_sim.description.walker import write_genome_file
@@ -107,7 +108,7 @@ def test_study_plumbing_with_a_fake_simulator(monkeypatch):
         calls.append((config["physics"]["engine"], config["physics"]["timestep_s"]))
         return ep(1.0 if config["physics"]["engine"] == "pybullet" else 0.5, sim_time_s=config["duration_s"])
 
-    monkeypatch.setattr(conv, "evaluate_variant", fake)
+    monkeypatch.setattr(robustness, "evaluate_variant", fake)  # the episode seam of run_variants
     a, b = _walker("a"), _walker("b", engine="mujoco", dt=0.004)
     out = conv.run_study([a, b], workers=1)
     assert len(calls) == 2 * len(ENGINE_NAMES) * 4

@@ -14,7 +14,6 @@ Pure module (no rclpy). Unfinished files (no summary) are refused: repair them f
 
 from __future__ import annotations
 
-import contextlib
 import logging
 import os
 from pathlib import Path
@@ -24,6 +23,7 @@ import yaml
 
 from ppdw_evolve.mcap.reader import part_paths, scan
 from ppdw_evolve.mcap.recorder import DEFAULT_ROS_DISTRO
+from ppdw_evolve.mcap.repair import fsync_dir
 from ppdw_evolve.mcap.schema import bag_metadata_dict
 
 _LOG = logging.getLogger(__name__)
@@ -91,7 +91,7 @@ def write_bag_metadata(folder: str | os.PathLike[str], files: list[Path] | None 
         fh.flush()
         os.fsync(fh.fileno())
     os.replace(tmp, path)
-    _fsync_dir(root)
+    fsync_dir(root)
     return path
 
 
@@ -104,12 +104,3 @@ def read_bag_metadata(folder: str | os.PathLike[str]) -> dict[str, Any] | None:
         return None
     inner = doc.get(ROOT_KEY) if isinstance(doc, dict) else None
     return inner if isinstance(inner, dict) else None
-
-
-def _fsync_dir(folder: Path) -> None:
-    with contextlib.suppress(OSError):
-        fd = os.open(folder, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)

@@ -183,7 +183,7 @@ def repair(
         out.flush()
         os.fsync(out.fileno())
     os.replace(tmp, p)
-    _fsync_dir(p.parent)
+    fsync_dir(p.parent)
     result = RepairResult(p, reason, written, count - written, tail)
     _LOG.info("%s", result.line())
     return result
@@ -194,7 +194,8 @@ def repair_all(paths: list[Path], marker_topic: str | None = None) -> list[Repai
     return [r for p in paths if (r := repair(p, marker_topic)) is not None]
 
 
-def _fsync_dir(folder: Path) -> None:
+def fsync_dir(folder: Path) -> None:
+    """fsync a directory, so a rename into it survives a power loss (best effort)."""
     with contextlib.suppress(OSError):
         fd = os.open(folder, os.O_RDONLY)
         try:

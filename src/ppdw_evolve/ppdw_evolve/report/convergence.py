@@ -14,16 +14,14 @@ judged. :func:`converged` is the whole rule, on plain numbers.
 
 from __future__ import annotations
 
-import concurrent.futures as cf
 import math
-import multiprocessing
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 from ppdw_sim.engines import ENGINE_NAMES, other_engine
 from ppdw_sim.experiment.config import ConfigError, config_from_dict
 
-from ppdw_evolve.report.robustness import evaluate_variant
+from ppdw_evolve.report.robustness import run_variants
 
 KEPT_MIN = 0.70
 """Smallest fraction of the nominal distance a converged walker keeps at dt/2 and in the other engine."""
@@ -165,15 +163,6 @@ def episode_config(walker: StudyWalker, engine: str, factor: float) -> dict:
     return d
 
 
-def run_episodes(jobs: Sequence[tuple[dict, Sequence[float]]], workers: int = 1) -> list[dict]:
-    """Nominal episodes of (config dict, loci) jobs, in job order (a spawn process pool if workers > 1)."""
-    if workers <= 1 or len(jobs) <= 1:
-        return [evaluate_variant(c, list(loci)) for c, loci in jobs]
-    ctx = multiprocessing.get_context("spawn")
-    with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=ctx) as pool:
-        return list(pool.map(evaluate_variant, [c for c, _ in jobs], [list(x) for _, x in jobs]))
-
-
 def run_study(
     walkers: Sequence[StudyWalker],
     factors: Sequence[float] = DT_FACTORS,
@@ -214,7 +203,7 @@ def run_study(
                 continue
             jobs.append((cfg, w.loci))
             where.append((wc, (e, f)))
-    for (wc, key), result in zip(where, run_episodes(jobs, workers), strict=True):
+    for (wc, key), result in zip(where, run_variants(jobs, workers), strict=True):
         wc.runs[key] = result
     for wc in out:  # a stable order: engines as registered, factors largest first
         wc.runs = dict(sorted(wc.runs.items(), key=lambda kv: (ENGINE_NAMES.index(kv[0][0]), -kv[0][1])))

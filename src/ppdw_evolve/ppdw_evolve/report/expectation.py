@@ -14,15 +14,13 @@ perturbations: the nominal episode, dt/2, the other engine, and the floor's fric
 
 from __future__ import annotations
 
-import concurrent.futures as cf
-import multiprocessing
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ppdw_sim.experiment.config import ExperimentConfig, config_from_dict
 
-from ppdw_evolve.report.convergence import KEPT_MAX, KEPT_MIN
-from ppdw_evolve.report.robustness import OTHER_ENGINE, evaluate_variant, variant_config
+from ppdw_evolve.report.convergence import KEPT_MAX, KEPT_MIN, keeps, kept
+from ppdw_evolve.report.robustness import OTHER_ENGINE, run_variants, variant_config
 
 MIN_SPEED_M_S = 0.02
 """The slowest nominal walk a kit gait may have (m/s)."""
@@ -56,17 +54,18 @@ class Check:
 
 def judge(name: str, result: dict, nominal: dict) -> tuple[float | None, bool]:
     """(kept, passed) of one check's result dict (distance_m, terminated, sim_time_s) against the nominal."""
-    d0, d = nominal.get("distance_m"), result.get("distance_m")
-    walks = nominal.get("terminated") is None and d0 is not None and nominal.get("sim_time_s")
-    speed_ok = bool(walks) and d0 / nominal["sim_time_s"] >= MIN_SPEED_M_S
+    k = kept(nominal, result)  # None unless the nominal completed going forward
+    walks = k is not None or (name == "nominal" and kept(nominal, nominal) is not None)
+    speed_ok = (
+        walks
+        and bool(nominal.get("sim_time_s"))
+        and nominal["distance_m"] / nominal["sim_time_s"] >= MIN_SPEED_M_S
+    )
     if name == "nominal":
-        return (1.0 if walks and d0 > 0 else None), speed_ok
-    kept = d / d0 if walks and d0 > 0 and d is not None else None
-    if kept is None or result.get("terminated") is not None:
-        return kept, False
+        return k, speed_ok
     if name in CONVERGENCE_CHECKS:
-        return kept, speed_ok and d > 0 and KEPT_MIN <= kept <= KEPT_MAX
-    return kept, speed_ok and kept >= KEPT_MIN
+        return k, speed_ok and bool(keeps(nominal, result))
+    return k, speed_ok and k is not None and result.get("terminated") is None and k >= KEPT_MIN
 
 
 def check_configs(config: ExperimentConfig) -> dict[str, dict]:
@@ -76,14 +75,6 @@ def check_configs(config: ExperimentConfig) -> dict[str, dict]:
     base["ga"].pop("fitness", None)
     nominal = config_from_dict(base)
     return {name: variant_config(nominal, name) for name in CHECKS}
-
-
-def _run(jobs: list[tuple[dict, list[float]]], workers: int) -> list[dict]:
-    if workers <= 1 or len(jobs) <= 1:
-        return [evaluate_variant(c, loci) for c, loci in jobs]
-    ctx = multiprocessing.get_context("spawn")
-    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-        return list(pool.map(evaluate_variant, *zip(*jobs, strict=True)))
 
 
 def expect_many(
@@ -96,7 +87,7 @@ def expect_many(
         for cfgs, (_, loci) in zip(configs, walkers, strict=True)
         for n in CHECKS
     ]
-    results = _run(jobs, workers)
+    results = run_variants(jobs, workers)
     tables = []
     for i, cfgs in enumerate(configs):
         res = dict(zip(CHECKS, results[i * len(CHECKS) : (i + 1) * len(CHECKS)], strict=True))

@@ -191,12 +191,15 @@ class RobustnessReport:
                           for r in self.rows]}  # fmt: skip
 
 
-def _run_all(jobs: list[tuple[dict, list[float]]], workers: int) -> list[dict]:
+def run_variants(jobs: Sequence[tuple[dict, Sequence[float]]], workers: int = 1) -> list[dict]:
+    """:func:`evaluate_variant` of every (config dict, loci), in order; ``workers`` > 1: a spawn pool
+    whose workers end with this process (even after a kill -9). Results do not depend on workers."""
+    jobs = [(c, [float(x) for x in loci]) for c, loci in jobs]
     if workers <= 1 or len(jobs) <= 1:
         return [evaluate_variant(c, loci) for c, loci in jobs]
     ctx = multiprocessing.get_context("spawn")
-    pool = cf.ProcessPoolExecutor(  # the workers end with this process, even after a kill -9
-        max_workers=workers, mp_context=ctx, initializer=watch_parent, initargs=(os.getpid(),)
+    pool = cf.ProcessPoolExecutor(
+        max_workers=min(workers, len(jobs)), mp_context=ctx, initializer=watch_parent, initargs=(os.getpid(),)
     )
     with pool:
         return list(pool.map(evaluate_variant, *zip(*jobs, strict=True)))
@@ -222,7 +225,7 @@ def run_robustness(
     keep = [b for b in bests if b is not None and b["result"].get("terminated") is None]
     skipped = sorted(b["seed"] for b in bests if b is not None and b not in keep)
     jobs = [(configs[n], list(b["loci"])) for b in keep for n in run]
-    results = _run_all(jobs, workers)
+    results = run_variants(jobs, workers)
     rows = []
     for i, b in enumerate(keep):
         res = dict(zip(run, results[i * len(run) : (i + 1) * len(run)], strict=True))
