@@ -105,7 +105,6 @@ class PybulletSession:
         )
         self.servo_tau = [0.0] * n_osc
         self.crawl = term.crawl_contact
-        self.trunk_links = {world.link_index[name] for name in spec.trunk_links}
         self.k = 0
 
     def advance(self, fall_height_m: float) -> int:
@@ -125,7 +124,7 @@ class PybulletSession:
         brake = bool(comp_idx) and probe is None
         get_states, set_motors = pb.getJointStates, pb.setJointMotorControlArray
         get_links, get_base = pb.getLinkStates, pb.getBasePositionAndOrientation
-        link_ids, plane, trunk_links = world.link_ids, world.plane, self.trunk_links
+        link_ids, touches = world.link_ids, world.trunk_touches_ground
         flat, sn, cs = self.flat, self.sn, self.cs
         q, dq = self.q, self.dq
         torques: list[float] = []
@@ -190,9 +189,7 @@ class PybulletSession:
             trace.finite[k] = math.isfinite(
                 work + com_z + sum(q) + sum(dq) + sum(p[0] + p[1] for p in positions)
             )
-            touching = self.crawl and any(
-                pt[3] in trunk_links for pt in pb.getContactPoints(body, plane, physicsClientId=c)
-            )
+            touching = self.crawl and touches()
             trace.trunk_contact[k] = touching
             self.k = k
             if self.chunk == 1:

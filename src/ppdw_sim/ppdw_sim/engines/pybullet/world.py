@@ -162,6 +162,7 @@ class World:
         )
         self.masses = np.array([self.spec.link(name).mass_kg for name in self.link_index])
         self.link_ids = [i for i in self.link_index.values() if i >= 0]
+        self.trunk_link_ids = frozenset(self.link_index[name] for name in self.spec.trunk_links)
 
     def joint_states(self, indices: list[int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Angles (rad), velocities (rad/s) and applied motor torques (N m) of the given joints."""
@@ -218,9 +219,8 @@ class World:
 
     def trunk_touches_ground(self) -> bool:
         """True if a trunk link (WalkerSpec.trunk_links) is in contact with the ground now."""
-        trunk = {self.link_index[name] for name in self.spec.trunk_links}
         contacts = pb.getContactPoints(self.body, self.plane, physicsClientId=self.client)
-        return any(pt[3] in trunk for pt in contacts)
+        return any(pt[3] in self.trunk_link_ids for pt in contacts)
 
     def step(self) -> None:
         """Advance one time step."""
