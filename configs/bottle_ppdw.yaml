@@ -49,7 +49,7 @@ termination:
   crawl_contact: true            # a trunk link (pelvis, torso, battery) on the ground ends the episode
   stuck_distance_m: 0.002        # the kit's scale: 2 mm of foot movement per window
   stuck_window_s: 1.0
-ga:  # make kit-gait: ~0.9 s of CPU per genome (3 MuJoCo episodes of 10 s: dt 0.002 and two at dt/2..dt)
+ga:  # make kit-gait: 3 MuJoCo episodes of 10 s a genome (dt 0.002, two at dt/2..dt): 0.13 s random, 1.4-1.8 s walking
   seeds: 3
   generations: 30
   population: 30
