@@ -64,8 +64,6 @@ class Episode:
         self.spec = spec
         self.config = config
         self.plan = EpisodePlan(spec, config, latency_steps, push)
-        self.latency_steps = self.plan.latency_steps
-        self.push = push
 
     def run(self, on_frame: FrameCallback | None = None, frame_every: int = 1) -> EpisodeResult:
         """Simulate; on_frame(t_s, world, q, dq, tau) is called every `frame_every` steps (and at t=0)."""

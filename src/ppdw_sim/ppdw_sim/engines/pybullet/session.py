@@ -110,7 +110,7 @@ class PybulletSession:
     def advance(self, fall_height_m: float) -> int:
         """Run up to the session's chunk of steps (engines/base.Session.advance)."""
         plan, world, trace = self.plan, self.world, self.trace
-        c, body, dt = world.client, world.body, plan.dt_s
+        c, body = world.client, world.body
         idx, osc_pos, comp_pos, osc_idx, comp_idx = (
             self.idx,
             self.osc_pos,
@@ -149,8 +149,8 @@ class PybulletSession:
                     physicsClientId=c,
                 )
             elif osc_idx:
-                if k > lag:
-                    t_cmd = (k - lag) * dt  # t_next without latency
+                if not plan.is_held(k):
+                    t_cmd = plan.command_time_s(k)  # the step's end, delayed by the latency
                     osc_targets = [o.target_rad(t_cmd) for o in oscillators]
                     velocities = [o.target_velocity_rad_s(t_cmd) for o in oscillators]
                 else:
