@@ -27,6 +27,7 @@ import numpy as np
 
 from ppdw_sim.actuation.servo_model import ServoJoints
 from ppdw_sim.engines.base import CHUNK_STEPS
+from ppdw_sim.engines.mujoco import c_loop
 from ppdw_sim.engines.mujoco.world import World
 from ppdw_sim.episode.plan import EpisodePlan
 from ppdw_sim.episode.trace import Trace
@@ -84,6 +85,7 @@ class MujocoSession:
         plan, world = self.plan, self.world
         limits = plan.servo_limits
         self.servo_plan = None
+        self.c_chunk: c_loop.ChunkRunner | None = None  # the chunk loop in C (c_loop.py) where it applies
         if limits is not None and world.actuated:
             servo = ServoJoints(limits, [world.start_inertias[j.name] for j in world.actuated], plan.dt_s)
             oscillators, hold, lag = plan.oscillators, plan.hold_rad, plan.latency_steps
@@ -106,7 +108,10 @@ class MujocoSession:
         if plan.latency_steps > 0:  # held first target: kp q*(0) / h, zero target velocity
             servo_plan[: plan.latency_steps] = np.array(plan.hold_rad) * world.servo_kp_h
         self.command = (lambda k: world.set_servo(servo_plan[k - 1])) if world.actuated else (lambda k: None)
-        if world.servo_kv == 1.0 and len(world.actuated) <= 4:
+        lib = c_loop.library() if world.servo_kv == 1.0 and not self.stepwise else None
+        if lib is not None:
+            self.c_chunk = c_loop.ChunkRunner(lib, self, servo_plan)
+        elif world.servo_kv == 1.0 and len(world.actuated) <= 4:
             self.servo_plan = servo_plan  # inlined in _run_chunk, as Python floats
             self.plan0 = servo_plan[:, 0].tolist() if len(world.actuated) == 1 else []
             self.plan_rows = servo_plan.tolist() if len(world.actuated) != 1 else []
@@ -169,6 +174,8 @@ class MujocoSession:
     def _run_chunk(self, n: int, fall_z: float) -> int:
         """Run steps a+1 .. a+n (stopping one step after a step whose sensors show a fall or a trunk
         contact); the number of steps run."""
+        if self.c_chunk is not None:
+            return self.c_chunk.run(self.a, n, fall_z)
         world, plan = self.world, self.plan
         m, d = world.model, world.data
         step, q, v, sensors, tau = mujoco.mj_step, self.q, self.v, self.sensors, self.tau
