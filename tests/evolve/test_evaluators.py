@@ -176,3 +176,48 @@ def test_sim_nodes_another_evolve_started_are_not_ours():
     assert not started_by_another_evolve("/w0/sim", own_pid=456)
     assert not started_by_another_evolve("/sim", own_pid=456)
     assert not started_by_another_evolve("/ppdw_eval_x_0/sim", own_pid=456)
+
+
+def test_tasks_hold_a_few_genomes_each_and_cover_the_batch_once():
+    from ppdw_evolve.evaluation.base import MAX_TASK_GENOMES, task_slices
+
+    for n in (0, 1, 5, 16, 100, 1000):
+        for workers in (1, 2, 8):
+            slices = task_slices(n, workers)
+            covered = [i for s in slices for i in range(s.start, s.stop)]
+            assert covered == list(range(n))
+            assert all(1 <= s.stop - s.start <= MAX_TASK_GENOMES for s in slices)
+    assert len(task_slices(16, 2)) == 16  # small batches: one genome per task (load balance)
+    assert len(task_slices(1000, 2)) == 125  # large ones: MAX_TASK_GENOMES per message
+
+
+def large_failing_batch() -> tuple[np.ndarray, int]:
+    g = genomes(120)
+    g[:, 0] = np.where(g[:, 0] == 0.5, 0.4, g[:, 0])
+    g[:, 1] = np.where(g[:, 1] == 0.5, 0.4, g[:, 1])
+    g[45, 0] = 0.5  # in the middle of a task of several genomes
+    g[46, 0] = 0.5
+    g[46, 1] = 0.5
+    return g, 45
+
+
+def test_a_failure_inside_a_task_of_several_genomes_names_that_genome(dask_evaluator):
+    g, bad = large_failing_batch()
+    with LocalEvaluator(CONFIG, failing_eval, workers=2) as ev:
+        assert ev.evaluate(g[:40]) == [fake_eval(CONFIG, r) for r in g[:40].tolist()]
+        with pytest.raises(EvaluationError, match=f"genome {bad} failed.*simulated failure"):
+            ev.evaluate(g)
+    with pytest.raises(EvaluationError, match=f"genome {bad} failed.*simulated failure"):
+        LocalEvaluator(CONFIG, failing_eval, workers=1).evaluate(g)
+    address = dask_evaluator._client.scheduler.address
+    with DaskEvaluator(CONFIG, failing_eval, scheduler_address=address) as ev:
+        with pytest.raises(EvaluationError, match=f"genome {bad} failed.*simulated failure"):
+            ev.evaluate(g)
+
+
+def test_large_batches_come_back_whole_and_in_order(dask_evaluator):
+    g = genomes(200)
+    expected = [fake_eval(CONFIG, row) for row in g.tolist()]
+    with LocalEvaluator(CONFIG, jittery_eval, workers=2) as pool:
+        assert pool.evaluate(g) == expected
+    assert dask_evaluator.evaluate(g) == expected

@@ -1,4 +1,5 @@
-"""The one evaluation entry point every backend calls: config + loci -> result dict.
+"""The evaluation entry points every backend calls: config + loci -> result dict
+(:func:`evaluate_loci`), and a batch of them per call (:func:`evaluate_batch`).
 
 Robust fitness (config ``perturbations:``, ``ga.fitness``): :func:`evaluate_robust` runs the nominal
 episode and one episode per condition of the generation; the result is the nominal result dict
@@ -13,7 +14,7 @@ episode and one episode per condition of the generation; the result is the nomin
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 from ppdw_sim.description.families import decode_for
@@ -80,3 +81,53 @@ def evaluate_robust(
     nominal = fn(config, loci)
     per = [fn(config, loci, condition=c) for c in conditions]
     return robust_result(getattr(config.ga, "fitness", "nominal"), nominal, per, conditions)
+
+
+class BatchItemError(ValueError):
+    """An item of :func:`evaluate_batch` failed; ``index`` is its position in the batch."""
+
+    def __init__(self, index: int, error: BaseException) -> None:
+        super().__init__(f"item {index}: {error!r}")
+        self.index = index
+        self.error = error
+
+    def __reduce__(self):  # picklable across processes with its index and cause
+        return (BatchItemError, (self.index, self.error))
+
+
+def evaluate_one(
+    fn: Callable[..., dict] | None, config: Any, loci: Sequence[float], condition: Any = None
+) -> dict:
+    """One batch item: ``condition`` None is the nominal world, a Condition (or its dict) that world,
+    a list of them the robust result over them (:func:`evaluate_robust`)."""
+    fn = fn or evaluate_loci
+    if condition is None:
+        return fn(config, loci)
+    if isinstance(condition, (list, tuple)):
+        return evaluate_robust(config, loci, condition, fn=fn)
+    return fn(config, loci, condition=condition)
+
+
+def evaluate_batch(
+    items: Iterable[tuple[Any, Sequence[float], Any]], fn: Callable[..., dict] | None = None
+) -> list[dict]:
+    """Results of (config, loci, condition) items, in order (condition as :func:`evaluate_one` takes it).
+
+    The batched entry point the backends send populations to (one call per task instead of one per
+    genome) and the contract another engine's batch (e.g. a GPU engine stepping a population at
+    once) implements: the same result dicts as one :func:`evaluate_loci` call per item, bit for
+    bit, whatever the batch's size, order or process. Configs given as dicts are parsed once per
+    batch. Raises :class:`BatchItemError` (naming the item) at the first failing item.
+    """
+    parsed: dict[int, tuple[dict, ExperimentConfig]] = {}  # id -> (the dict, kept alive; parsed)
+    out = []
+    for i, (config, loci, condition) in enumerate(items):
+        try:
+            if isinstance(config, dict):
+                if id(config) not in parsed:
+                    parsed[id(config)] = (config, config_from_dict(config))
+                config = parsed[id(config)][1]
+            out.append(evaluate_one(fn, config, loci, condition))
+        except Exception as exc:
+            raise BatchItemError(i, exc) from exc
+    return out

@@ -46,6 +46,40 @@ def robust_task(fn: EvalFn, config: Any, loci: list[float], conditions: Sequence
     return evaluate_robust(config, loci, conditions, fn=fn)
 
 
+MAX_TASK_GENOMES = 8
+"""At most this many genomes per pool / Dask task (one ``evaluate_batch`` call each)."""
+TASKS_PER_WORKER = 8
+"""At least this many tasks per worker and batch where there are genomes for it (load balance)."""
+
+
+def task_slices(n: int, workers: int) -> list[slice]:
+    """Contiguous slices of n genomes, one per task: few genomes per task where the population is
+    small for the workers (so no worker waits on another's long tail), up to MAX_TASK_GENOMES where
+    it is large (one message per task instead of per genome: the pool's round trip costs ~0.1 ms,
+    Dask's more)."""
+    size = max(1, min(MAX_TASK_GENOMES, n // (TASKS_PER_WORKER * max(1, workers))))
+    return [slice(i, min(n, i + size)) for i in range(0, n, size)]
+
+
+def batch_task(
+    fn: EvalFn, config: Any, loci: list[list[float]], conditions: Sequence[Any] | None
+) -> list[dict]:
+    """The genomes of one task through ``ppdw_sim.evaluate.evaluate_batch`` (picklable; runs in a
+    worker); a failure is a BatchItemError naming the genome's index in the task."""
+    from ppdw_sim.evaluate import evaluate_batch
+
+    cond = None if conditions is None else list(conditions)
+    return evaluate_batch(((config, g, cond) for g in loci), fn=fn)
+
+
+def item_error(exc: BaseException) -> tuple[int, BaseException]:
+    """(index in its task, the original error) of a task's failure (a BatchItemError), else (0, exc)."""
+    index, error = getattr(exc, "index", None), getattr(exc, "error", None)
+    if isinstance(index, int) and isinstance(error, BaseException):
+        return index, error
+    return 0, exc
+
+
 def genome_lists(genomes: np.ndarray) -> list[list[float]]:
     """``genomes`` as one list of float loci per genome (ValueError unless 2-D)."""
     arr = np.asarray(genomes, dtype=np.float64)

@@ -37,6 +37,8 @@ class Batch:
         """Futures not finished yet (kept by :class:`FutureTracker`)."""
         self.failed = False
         """A future of this batch finished with an error (kept by :class:`FutureTracker`)."""
+        self.starts: list[int] | None = None
+        """The first genome of each future's task (backends whose tasks hold several genomes)."""
 
     @property
     def done(self) -> bool:

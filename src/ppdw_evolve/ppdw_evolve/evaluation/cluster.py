@@ -95,6 +95,23 @@ def evaluate_checked(
     return robust_task(fn, config, loci, conditions)
 
 
+def evaluate_checked_batch(
+    fn: Any, expected: str, config: Any, loci: list[list[float]], conditions: list | None = None
+) -> list[dict]:
+    """One task's genomes on a Dask worker (``base.batch_task``), after the fingerprint check of
+    :func:`evaluate_checked`."""
+    own = _CHECKED.get(expected)
+    if own is None:
+        own = _CHECKED[expected] = code_fingerprint(fn, config)
+    if own != expected:
+        from distributed import get_worker
+
+        raise WorkerMismatchError(explain_mismatch(get_worker().address, own, expected))
+    from ppdw_evolve.evaluation.base import batch_task
+
+    return batch_task(fn, config, loci, conditions)
+
+
 def check_workers(client: Any, fn: Any, config: Any, expected: str) -> str | None:
     """Why the connected workers cannot be used (one line per mismatching worker), or None."""
     found = client.run(code_fingerprint, fn, config)

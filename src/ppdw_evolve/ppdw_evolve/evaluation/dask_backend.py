@@ -1,4 +1,4 @@
-"""The ``dask`` backend: ``distributed`` tasks, one per genome, on an embedded LocalCluster, a
+"""The ``dask`` backend: ``distributed`` tasks of a few genomes each (base.task_slices), on an embedded LocalCluster, a
 running scheduler, or a batch-queue cluster (SLURM / PBS through ``jobqueue``).
 
 Not named ``dask.py``: a module named like the ``dask`` package shadows it wherever this directory
@@ -22,6 +22,8 @@ from ppdw_evolve.evaluation.base import (
     check_workers,
     default_eval_fn,
     genome_lists,
+    item_error,
+    task_slices,
 )
 from ppdw_evolve.evaluation.batch import Batch, FutureTracker
 from ppdw_evolve.evaluation.tls import plain_tcp_warning
@@ -33,7 +35,7 @@ JOBQUEUE_WAIT_S = 6 * 3600.0
 
 
 class DaskEvaluator(Evaluator):
-    """``distributed`` tasks, one per genome, on an embedded LocalCluster, ``scheduler_address``, or a
+    """``distributed`` tasks (a few genomes each) on an embedded LocalCluster, ``scheduler_address``, or a
     batch-queue cluster (``cluster``: a :class:`~ppdw_evolve.evaluation.jobqueue.ClusterSpec`).
 
     ``security`` (a ``distributed.security.Security``) is the client's TLS for a tls://
@@ -129,19 +131,23 @@ class DaskEvaluator(Evaluator):
             raise
 
     def submit(self, genomes: np.ndarray, conditions: Sequence[Any] | None = None) -> Batch:
-        """One task per genome (Dask runs earlier submissions first); ``conditions`` go with each."""
-        from ppdw_evolve.evaluation.cluster import evaluate_checked
+        """Tasks of a few genomes each (base.task_slices; Dask runs earlier submissions first);
+        ``conditions`` go with each."""
+        from ppdw_evolve.evaluation.cluster import evaluate_checked_batch
 
         loci = genome_lists(genomes)
         if not loci:
             return Batch(genomes, conditions=conditions)
-        n, tag = len(loci), uuid.uuid4().hex
+        slices = task_slices(len(loci), self.workers)
+        n, tag = len(slices), uuid.uuid4().hex
         conds = [None if conditions is None else list(conditions)] * n
         futures = self._client.map(
-            evaluate_checked, [self.eval_fn] * n, [self._fingerprint] * n, [self._config_future] * n, loci,
-            conds, key=[f"ppdw-eval-{tag}-{i}" for i in range(n)], pure=False,
+            evaluate_checked_batch, [self.eval_fn] * n, [self._fingerprint] * n, [self._config_future] * n,
+            [loci[s] for s in slices], conds, key=[f"ppdw-eval-{tag}-{s.start}" for s in slices], pure=False,
         )  # fmt: skip
-        return self._tracker.track(Batch(genomes, conditions=conditions), futures)
+        batch = self._tracker.track(Batch(genomes, conditions=conditions), futures)
+        batch.starts = [s.start for s in slices]
+        return batch
 
     def wait_first(self, batches: Sequence[Batch]) -> Batch:
         """The first batch whose genomes are all evaluated; EvaluationError on a failed genome."""
@@ -150,10 +156,17 @@ class DaskEvaluator(Evaluator):
         if batch.done:
             return batch
         if batch.failed:
-            i, bad = next((i, f) for i, f in enumerate(batch.handle) if f.done() and f.status != "finished")
-            exc = bad.exception() if bad.status == "error" else f"task {bad.status}"
-            raise EvaluationError(f"genome {i} failed: {exc!r}")
-        batch.results = check_results(list(self._client.gather(batch.handle)), len(batch.genomes))
+            start, bad = next(
+                (s, f)
+                for s, f in zip(batch.starts, batch.handle, strict=True)
+                if f.done() and f.status != "finished"
+            )
+            if bad.status == "error":
+                i, exc = item_error(bad.exception())
+                raise EvaluationError(f"genome {start + i} failed: {exc!r}")
+            raise EvaluationError(f"genome {start} failed: {f'task {bad.status}'!r}")
+        results = [r for task in self._client.gather(batch.handle) for r in task]
+        batch.results = check_results(results, len(batch.genomes))
         return batch
 
     def cancel(self, batches: Sequence[Batch]) -> None:

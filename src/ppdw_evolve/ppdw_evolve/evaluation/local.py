@@ -23,11 +23,13 @@ from ppdw_evolve.evaluation.base import (
     EvalFn,
     EvaluationError,
     Evaluator,
+    batch_task,
     check_results,
     check_workers,
     default_eval_fn,
     genome_lists,
-    robust_task,
+    item_error,
+    task_slices,
 )
 from ppdw_evolve.evaluation.batch import Batch, FutureTracker
 
@@ -40,10 +42,9 @@ def _init_worker(config: Any, fn: EvalFn, parent_pid: int) -> None:
     _WORKER_STATE["fn"] = fn
 
 
-def _eval_in_worker(loci: list[float], conditions: Sequence[Any] | None = None) -> dict:
-    if conditions is None:
-        return _WORKER_STATE["fn"](_WORKER_STATE["config"], loci)
-    return robust_task(_WORKER_STATE["fn"], _WORKER_STATE["config"], loci, conditions)
+def _eval_in_worker(loci: list[list[float]], conditions: Sequence[Any] | None = None) -> list[dict]:
+    """One task's genomes (base.batch_task) with the worker's config and function."""
+    return batch_task(_WORKER_STATE["fn"], _WORKER_STATE["config"], loci, conditions)
 
 
 def _worker_pid(delay_s: float) -> int:
@@ -109,25 +110,25 @@ class LocalEvaluator(Evaluator):
             except BaseException:
                 self.cancel([batch])
                 raise
-        out = []
-        for i, g in enumerate(loci):
-            try:
-                if conditions is None:
-                    out.append(self.eval_fn(self.config, g))
-                else:
-                    out.append(robust_task(self.eval_fn, self.config, g, conditions))
-            except Exception as exc:
-                raise EvaluationError(f"genome {i} failed: {exc!r}") from exc
+        try:
+            out = batch_task(self.eval_fn, self.config, loci, conditions)
+        except Exception as exc:
+            i, cause = item_error(exc)
+            raise EvaluationError(f"genome {i} failed: {cause!r}") from cause
         return check_results(out, len(loci))
 
     def submit(self, genomes: np.ndarray, conditions: Sequence[Any] | None = None) -> Batch:
-        """One pool task per genome, queued behind earlier batches (in-process: run in ``wait_first``)."""
+        """Pool tasks of a few genomes each (base.task_slices), queued behind earlier batches
+        (in-process: run in ``wait_first``)."""
         loci = genome_lists(genomes)
         if self._in_process or not loci:
             return Batch(genomes, conditions=conditions)
         pool = self._get_pool()
-        futures = [pool.submit(_eval_in_worker, g, conditions) for g in loci]
-        return self._tracker.track(Batch(genomes, conditions=conditions), futures)
+        slices = task_slices(len(loci), self.workers)
+        futures = [pool.submit(_eval_in_worker, loci[s], conditions) for s in slices]
+        batch = self._tracker.track(Batch(genomes, conditions=conditions), futures)
+        batch.starts = [s.start for s in slices]
+        return batch
 
     def wait_first(self, batches: Sequence[Batch]) -> Batch:
         """The first batch whose genomes are all evaluated; EvaluationError on a failed genome."""
@@ -145,16 +146,17 @@ class LocalEvaluator(Evaluator):
             )
             cf.wait(batch.handle[:first_bad])
         results: list[Any] = []
-        for i, fut in enumerate(batch.handle):
+        for start, fut in zip(batch.starts, batch.handle, strict=True):
             if batch.failed and not fut.done():
                 continue  # after the first failure: not needed
             try:
-                results.append(fut.result())
+                results.extend(fut.result())
             except cf.process.BrokenProcessPool as exc:
                 self.close()  # the next call starts a fresh pool
-                raise EvaluationError(f"a local worker process died while evaluating genome {i}") from exc
+                raise EvaluationError(f"a local worker process died while evaluating genome {start}") from exc
             except Exception as exc:
-                raise EvaluationError(f"genome {i} failed: {exc!r}") from exc
+                i, cause = item_error(exc)
+                raise EvaluationError(f"genome {start + i} failed: {cause!r}") from cause
         batch.results = check_results(results, len(batch.genomes))
         return batch
 

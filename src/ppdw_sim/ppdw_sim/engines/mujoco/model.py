@@ -19,13 +19,13 @@ import math
 import mujoco
 import numpy as np
 
-from ppdw_sim.description.body import LinkSpec, WalkerSpec
+from ppdw_sim.description.body import WalkerSpec
 from ppdw_sim.description.control import Oscillator
 from ppdw_sim.description.placement import LinkPlacement, hinge_stiffness, link_placement, quaternion_wxyz
 from ppdw_sim.engines.mujoco.mjcf import GROUND, SERVO, to_mjcf
 from ppdw_sim.experiment.config import PhysicsConfig
 
-_TEMPLATES: dict[tuple, mujoco.MjSpec] = {}
+_TEMPLATES: dict[tuple, _Template] = {}
 _MAX_TEMPLATES = 64  # structures kept per process (a family has a few)
 _IDLE_DATA: dict[tuple, mujoco.MjData] = {}  # one idle MjData per structure (released by a closed world)
 
@@ -41,46 +41,69 @@ def _structure(spec: WalkerSpec) -> tuple:
     )
 
 
-def _set_link(mj: mujoco.MjSpec, spec: WalkerSpec, link: LinkSpec, parent_frame: np.ndarray | None) -> None:
-    """The numbers mjcf._body_xml writes for one link (description.placement), set on the template
-    (then its children)."""
-    at = link_placement(spec, link, parent_frame)
-    body = mj.body(link.name)
-    body.pos = at.offset_m
-    body.ipos, body.iquat = at.centre_m, at.quaternion_wxyz
-    body.mass = at.mass_kg
-    body.inertia = at.inertia_diag
-    geom = mj.geom(link.name)
-    geom.pos, geom.quat = at.centre_m, at.quaternion_wxyz
-    geom.size = [*LinkPlacement.half_size_m(link), 0.0][:3]
-    if parent_frame is not None:
-        joint = next(j for j in spec.joints if j.child == link.name)
-        if joint.controller is not None:
-            hinge = mj.joint(joint.name)
-            hinge.axis = joint.axis
-            hinge.stiffness = [hinge_stiffness(joint), 0.0, 0.0]  # MuJoCo 4: (linear, higher-order terms)
-    for j in spec.joints:
-        if j.parent == link.name:
-            _set_link(mj, spec, spec.link(j.child), at.frame_m)
+class _Template:
+    """A structure's MjSpec and its elements in the order _set_numbers writes them (looked up once)."""
+
+    def __init__(self, mj: mujoco.MjSpec, spec: WalkerSpec) -> None:
+        self.mj = mj
+        child_joint = {j.child: i for i, j in enumerate(spec.joints)}
+        # (link index, parent link index or -1, body, geom, (joint index, hinge) or None), parents first
+        self.links: list[tuple[int, int, object, object, tuple[int, object] | None]] = []
+        link_index = {lk.name: i for i, lk in enumerate(spec.links)}
+
+        def visit(name: str, parent: str | None) -> None:
+            i = child_joint.get(name) if parent is not None else None
+            movable = i is not None and spec.joints[i].controller is not None
+            hinge = (i, mj.joint(spec.joints[i].name)) if movable else None
+            parent_index = -1 if parent is None else link_index[parent]
+            self.links.append((link_index[name], parent_index, mj.body(name), mj.geom(name), hinge))
+            for j in spec.joints:
+                if j.parent == name:
+                    visit(j.child, name)
+
+        visit(spec.root.name, None)
+        self.ground = mj.geom(GROUND)
+        self.geoms = list(mj.geoms)
+        self.tendons = [
+            mj.tendon(SERVO + j.name) for j in spec.movable_joints if isinstance(j.controller, Oscillator)
+        ]
 
 
-def _set_numbers(mj: mujoco.MjSpec, spec: WalkerSpec, physics: PhysicsConfig) -> None:
+def _set_links(template: _Template, spec: WalkerSpec) -> None:
+    """The numbers mjcf._body_xml writes for every link (description.placement), set on the template."""
+    frames: dict[int, np.ndarray] = {}
+    for i, parent, body, geom, hinge in template.links:
+        link = spec.links[i]
+        at = link_placement(spec, link, None if parent < 0 else frames[parent])
+        frames[i] = at.frame_m
+        body.pos = at.offset_m
+        body.ipos, body.iquat = at.centre_m, at.quaternion_wxyz
+        body.mass = at.mass_kg
+        body.inertia = at.inertia_diag
+        geom.pos, geom.quat = at.centre_m, at.quaternion_wxyz
+        geom.size = [*LinkPlacement.half_size_m(link), 0.0][:3]
+        if hinge is not None:
+            joint = spec.joints[hinge[0]]
+            hinge[1].axis = joint.axis
+            hinge[1].stiffness = [hinge_stiffness(joint), 0.0, 0.0]  # MuJoCo 4: (linear, higher-order terms)
+
+
+def _set_numbers(template: _Template, spec: WalkerSpec, physics: PhysicsConfig) -> None:
     """Overwrite every number of the template that to_mjcf derives from the walker and physics."""
+    mj = template.mj
     mj.option.timestep = physics.timestep_s
     mj.option.gravity = [0.0, 0.0, -physics.gravity_m_s2]
     s = -physics.slope_rad
-    mj.geom(GROUND).quat = quaternion_wxyz(
+    template.ground.quat = quaternion_wxyz(
         np.array([[math.cos(s), 0, math.sin(s)], [0, 1, 0], [-math.sin(s), 0, math.cos(s)]])
     )
     friction = [physics.friction, 0.0, 0.0]
-    for geom in mj.geoms:
+    for geom in template.geoms:
         geom.friction = friction
-    _set_link(mj, spec, spec.root, None)
-    for j in spec.movable_joints:
-        if isinstance(j.controller, Oscillator):
-            tendon = mj.tendon(SERVO + j.name)
-            tendon.frictionloss = physics.oscillator_torque_limit_nm
-            tendon.solref_friction = [-1e-12, -1.0 / physics.timestep_s]
+    _set_links(template, spec)
+    for tendon in template.tendons:
+        tendon.frictionloss = physics.oscillator_torque_limit_nm
+        tendon.solref_friction = [-1e-12, -1.0 / physics.timestep_s]
 
 
 def acquire_data(key: tuple, model: mujoco.MjModel) -> mujoco.MjData:
@@ -105,9 +128,9 @@ def build_model(spec: WalkerSpec, physics: PhysicsConfig) -> tuple[mujoco.MjMode
     key = _structure(spec)
     template = _TEMPLATES.get(key)
     if template is None:
-        template = mujoco.MjSpec.from_string(to_mjcf(spec, physics))
+        template = _Template(mujoco.MjSpec.from_string(to_mjcf(spec, physics)), spec)
         if len(_TEMPLATES) >= _MAX_TEMPLATES:
             _TEMPLATES.pop(next(iter(_TEMPLATES)))
         _TEMPLATES[key] = template
     _set_numbers(template, spec, physics)
-    return template.compile(), key
+    return template.mj.compile(), key
