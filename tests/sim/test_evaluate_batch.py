@@ -42,7 +42,11 @@ def test_configs_as_dicts_and_mixed_families_in_one_batch():
     ga, gb = G.random_loci(a.body, rng).tolist(), G.random_loci(b.body, rng).tolist()
     items = [(a.to_dict(), ga, None), (b, gb, None), (a.to_dict(), ga, {"friction_scale": 0.8})]
     out = evaluate_batch(items)
-    assert out == [evaluate_loci(a, ga), evaluate_loci(b, gb), evaluate_loci(a, ga, Condition(friction_scale=0.8))]
+    assert out == [
+        evaluate_loci(a, ga),
+        evaluate_loci(b, gb),
+        evaluate_loci(a, ga, Condition(friction_scale=0.8)),
+    ]
 
 
 def test_a_bad_item_is_named_and_nothing_is_half_done():

@@ -335,6 +335,43 @@ def test_with_queue_0_a_genome_sent_while_busy_is_refused(graph):
     assert len(graph.results[ns]) == start + 1
 
 
+def test_a_batch_of_genomes_runs_in_order_one_result_each(graph):
+    """`genomes`: k genomes in one request, k episodes and k results, as k `genome` sets give."""
+    ns = ns_of(graph, 0)
+    other = [0.0] * len(PPDW_QUAD_WALKER)
+    batch = [float(x) for x in [*PPDW_QUAD_WALKER, *other, *PPDW_QUAD_WALKER]]
+    assert graph.set(ns, "queue", 2, Parameter.Type.INTEGER).successful
+    try:
+        start = len(graph.results[ns])
+        r = graph.set(ns, "genomes", batch)
+        assert r.successful, r.reason
+        recs = [graph.next_result(ns, start + i) for i in range(3)]
+    finally:
+        assert graph.set(ns, "queue", 1, Parameter.Type.INTEGER).successful
+    assert [x["episode"] for x in recs] == [recs[0]["episode"] + i for i in range(3)]
+    assert [x["loci"] for x in recs] == [list(PPDW_QUAD_WALKER), other, list(PPDW_QUAD_WALKER)]
+    assert without_episode(recs[0]) == without_episode(recs[2])
+    assert without_episode(recs[0]) == evaluate_json(graph.tmp, graph.sims[ns].config, PPDW_QUAD_WALKER)
+    assert without_episode(recs[1]) == evaluate_json(graph.tmp, graph.sims[ns].config, other)
+
+
+def test_a_bad_batch_is_refused_whole_with_the_reason(graph):
+    ns = ns_of(graph, 0)
+    n = len(PPDW_QUAD_WALKER)
+    good = [float(x) for x in PPDW_QUAD_WALKER]
+    before = graph.run_episode(ns, PPDW_QUAD_WALKER)
+    cases = [
+        (good + good[:3], f"not a multiple of the genome length {n}"),
+        (good + [0.0] * (n - 1) + [1.5], "invalid genome 1 of the batch"),
+        (good * 3, "a batch of 3 genomes exceeds queue + 1 = 2"),
+    ]
+    for batch, phrase in cases:
+        r = graph.set(ns, "genomes", batch)
+        assert not r.successful and phrase in r.reason, r.reason
+    after = graph.run_episode(ns, PPDW_QUAD_WALKER)
+    assert after["episode"] == before["episode"] + 1, "a refused batch must not start an episode"
+
+
 def test_two_sim_nodes_side_by_side(graph):
     a, b = ns_of(graph, 0), ns_of(graph, 1)
     names = graph.node.get_node_names_and_namespaces()

@@ -5,8 +5,11 @@ Nodes named `sim` already in the graph are used, except the ones another evolve 
 for itself (namespace ``/ppdw_eval_<its pid>_<i>``: two runs on one machine never share nodes);
 with none, `workers` installed `sim` executables are started, each in its own namespace, and
 stopped on close (they also get SIGKILL if this process
-dies, through PR_SET_PDEATHSIG). Each node gets up to ``per_node`` genomes at once (the one it
-runs and the one it holds queued, so the round trip of a result overlaps the next episode);
+dies, through PR_SET_PDEATHSIG). Genomes go out in requests of up to ``batch_genomes`` (the
+node's `genomes` parameter; fewer when few are queued, so every node gets some: one request per
+few genomes instead of one per genome, whose round trip costs ~3 ms here, more than a MuJoCo
+episode), and each node holds up to ``per_node`` requests at once (the one it runs and one queued,
+so the round trip of a result overlaps the next episode; its `queue` is set for that);
 several batches (``submit``) share the nodes in submission order. A node that disappears or passes
 `episode_timeout_s` has its running and queued genomes re-queued on other nodes; a genome a node
 refuses for any reason other than "busy" raises :class:`EvaluationError` with that reason.
@@ -64,9 +67,10 @@ class RosEvaluator(Evaluator):
         discover_s: float = 1.5,
         startup_timeout_s: float = 60.0,
         per_node: int = 2,
+        batch_genomes: int = 8,
     ) -> None:
-        """``per_node``: genomes sent to a node at once (its running one and its queued ones; the
-        installed sim node queues one, so 2 keeps it busy while a result travels back)."""
+        """``per_node``: requests a node holds at once (the one it runs and one queued keep it busy
+        while a result travels back); ``batch_genomes``: genomes per request at most."""
         self.node = node
         self.config_path = str(Path(config_path).resolve())
         self.workers = workers
@@ -75,6 +79,7 @@ class RosEvaluator(Evaluator):
         self._sims: dict[str, SimWorker] = {}
         self._procs: list[subprocess.Popen] = []
         self.per_node = int(per_node)
+        self.batch_genomes = max(1, int(batch_genomes))
         self._error: str | None = None
         self._book = TaskTable()  # every genome submitted and not collected, and its result
         self._subs = []
@@ -138,7 +143,12 @@ class RosEvaluator(Evaluator):
                 raise EvaluationError("sim nodes did not accept the config in time")
 
     def _send_config(self, w: SimWorker) -> None:
-        self._set(w, [Parameter("config", Parameter.Type.STRING, self.config_path)], self._on_config)
+        queue = self.per_node * self.batch_genomes - 1  # the running genome + every other one sent
+        params = [
+            Parameter("config", Parameter.Type.STRING, self.config_path),
+            Parameter("queue", Parameter.Type.INTEGER, queue),
+        ]
+        self._set(w, params, self._on_config)
 
     def _set(self, w: SimWorker, params: list[Parameter], done) -> None:
         req = SetParameters.Request(parameters=[p.to_parameter_msg() for p in params])
@@ -159,16 +169,18 @@ class RosEvaluator(Evaluator):
             self._cv.notify_all()
 
     # ------------------------------------------------------------------ evaluation
-    def _on_sent(self, w: SimWorker, task: int, future) -> None:
+    def _on_sent(self, w: SimWorker, tasks: list[int], future) -> None:
         with self._cv:
-            res = future.result()  # one result per parameter: conditions, then genome
+            res = future.result()  # one result per parameter: conditions, then genome(s)
             failed = [r for r in res.results if not r.successful] if res is not None else None
             if failed == []:
                 return
             reason = failed[0].reason if failed else "no answer"
-            w.in_flight = [(t, k) for t, k in w.in_flight if t != task]
+            sent = set(tasks)
+            w.in_flight = [(t, k) for t, k in w.in_flight if t not in sent]
+            w.requests = [r for r in w.requests if not r <= sent]
             if "busy" in reason:  # its queue is full (an older node, or a late result): retry soon
-                self._book.requeue([task])
+                self._book.requeue(tasks)
                 w.retry_at = time.monotonic() + 0.05
             else:
                 self._error = f"sim {w.fqn} refused a genome: {reason}"
@@ -196,6 +208,20 @@ class RosEvaluator(Evaluator):
     def _requeue(self, w: SimWorker) -> None:
         self._book.requeue([task for task, _ in w.in_flight])
         w.in_flight = []
+        w.requests = []
+
+    @staticmethod
+    def _open_requests(w: SimWorker) -> int:
+        """Requests of ``w`` with a task still in flight (answered ones are forgotten)."""
+        flying = {t for t, _ in w.in_flight}
+        w.requests = [r for r in w.requests if r & flying]
+        return len(w.requests)
+
+    def _request_size(self) -> int:
+        """Genomes for the next request: batch_genomes, fewer when the queue would not give every
+        live node a full request or two (so no node waits while another holds the last genomes)."""
+        nodes = max(1, sum(1 for w in self._sims.values() if w.alive and w.ready))
+        return max(1, min(self.batch_genomes, self._book.queued() // (2 * nodes)))
 
     def _check_health(self) -> None:
         graph = self.node.get_node_names_and_namespaces()
@@ -225,22 +251,27 @@ class RosEvaluator(Evaluator):
                 self._requeue(w)
 
     def _dispatch(self) -> None:
-        """Fill every ready node up to ``per_node`` genomes, each with its condition set (under the lock)."""
+        """Give every ready node up to ``per_node`` requests of genomes that share a condition set
+        (under the lock)."""
         now = time.monotonic()
         for w in self._sims.values():
-            while w.alive and w.ready and len(w.in_flight) < self.per_node and now >= w.retry_at:
-                queued = self._book.next_queued()
-                if queued is None:
+            while w.alive and w.ready and self._open_requests(w) < self.per_node and now >= w.retry_at:
+                batch = self._book.next_queued_batch(self._request_size())
+                if not batch:
                     break
-                task, (loci, cset) = queued
                 if not w.in_flight:
                     w.since = now
-                w.in_flight.append((task, (loci, cset)))
-                params = [
-                    Parameter("conditions", Parameter.Type.STRING, cset),
-                    Parameter("genome", Parameter.Type.DOUBLE_ARRAY, list(loci)),
-                ]
-                self._set(w, params, lambda wk, f, t=task: self._on_sent(wk, t, f))
+                w.in_flight.extend(batch)
+                tasks = [t for t, _ in batch]
+                w.requests.append(set(tasks))
+                cset = batch[0][1][1]
+                if len(batch) == 1:
+                    genomes = Parameter("genome", Parameter.Type.DOUBLE_ARRAY, list(batch[0][1][0]))
+                else:
+                    flat = [x for _, (loci, _) in batch for x in loci]
+                    genomes = Parameter("genomes", Parameter.Type.DOUBLE_ARRAY, flat)
+                params = [Parameter("conditions", Parameter.Type.STRING, cset), genomes]
+                self._set(w, params, lambda wk, f, ts=tasks: self._on_sent(wk, ts, f))
 
     def submit(self, genomes: np.ndarray, conditions: list | None = None) -> Batch:
         """Queue one task per genome under ``conditions`` (sent to the nodes by ``wait_first``)."""

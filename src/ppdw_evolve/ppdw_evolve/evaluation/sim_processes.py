@@ -92,6 +92,8 @@ class SimWorker:
     process: subprocess.Popen | None = None
     in_flight: list[tuple[int, TaskKey]] = field(default_factory=list)
     """(task id, (loci, condition set)) sent to it: the running one first, then its queued ones."""
+    requests: list[set[int]] = field(default_factory=list)
+    """The task ids of each request sent to it whose tasks are not all answered (at most per_node)."""
     since: float = 0.0  # when its first in-flight task started (sent to an idle node, or the last result)
     alive: bool = True
     ready: bool = False

@@ -45,6 +45,29 @@ class TaskTable:
                 return task, self._tasks[task]
         return None
 
+    def queued(self) -> int:
+        """Tasks waiting for a node (pending ones)."""
+        return sum(1 for t in self._queue if self.pending(t))
+
+    def next_queued_batch(self, k: int) -> list[tuple[int, TaskKey]]:
+        """Pop up to k queued pending tasks that share the first one's condition set (one request to
+        a node); tasks with another set keep their place in the queue."""
+        first = self.next_queued()
+        if first is None:
+            return []
+        out, kept = [first], []
+        cset = first[1][1]
+        while self._queue and len(out) < k:
+            task = self._queue.pop(0)
+            if not self.pending(task):
+                continue
+            if self._tasks[task][1] == cset:
+                out.append((task, self._tasks[task]))
+            else:
+                kept.append(task)
+        self._queue[:0] = kept
+        return out
+
     def requeue(self, tasks: Sequence[int]) -> None:
         """Put the pending ones of ``tasks`` back at the front of the queue, in their order."""
         for task in reversed(tasks):

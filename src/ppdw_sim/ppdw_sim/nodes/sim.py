@@ -7,6 +7,13 @@ invalid genome, or one sent when the queue is full, is refused through the set-p
 with the reason ("busy: ..."). Each finished episode is published on `~/result` as one JSON object
 (the keys of `evaluate --json` plus `episode`).
 
+Batches: the `genomes` parameter (double array) holds k genomes' loci one after another (k times
+the config's genome length); setting it accepts all k or none (an invalid one is named by its
+index) and runs them in order, each an episode with its own result, as k `genome` sets would. The
+queue counts genomes: a batch is accepted while idle if k - 1 fit in `queue`, while busy if k more
+do. The evolve node sends batches (one request per few genomes instead of one per genome) and sets
+`queue` for them.
+
 Robust fitness: the `conditions` parameter (a JSON list of perturbation.Condition dicts, "" =
 nominal; validated when set) makes each genome run nominally and under each condition; the result
 is evaluate.evaluate_robust's (the config's `ga.fitness`) plus `condition_set`, the parameter's
@@ -32,6 +39,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
 from ppdw_sim.description.families import decode_for
+from ppdw_sim.description.genome import genome_length
 from ppdw_sim.description.urdf import to_urdf
 from ppdw_sim.evaluate import evaluate_loci, robust_result
 from ppdw_sim.experiment.config import ConfigError, ExperimentConfig, load_config
@@ -61,6 +69,14 @@ class SimNode(StrictParameters, Node):
             Parameter.Type.DOUBLE_ARRAY,
             ParameterDescriptor(
                 type=ParameterType.PARAMETER_DOUBLE_ARRAY, description="loci; setting it starts one episode"
+            ),
+        )
+        self.declare_parameter(
+            "genomes",
+            Parameter.Type.DOUBLE_ARRAY,
+            ParameterDescriptor(
+                type=ParameterType.PARAMETER_DOUBLE_ARRAY,
+                description="k genomes' loci one after another; setting it runs k episodes in order",
             ),
         )
         self.declare_parameter(
@@ -109,11 +125,20 @@ class SimNode(StrictParameters, Node):
                 return SetParametersResult(
                     successful=False, reason=f"busy: episode {self._episode} is running"
                 )
-            if self._busy and "genome" in updates and len(self._queued) >= depth:
+            if "genome" in updates and "genomes" in updates:
+                return SetParametersResult(successful=False, reason="set `genome` or `genomes`, not both")
+            count = _batch_size(updates, config)
+            if isinstance(count, str):
+                return SetParametersResult(successful=False, reason=count)
+            if self._busy and count and len(self._queued) + count > depth:
                 return SetParametersResult(
                     successful=False,
                     reason=f"busy: episode {self._episode - len(self._queued)} is running, "
                     f"{len(self._queued)} queued",
+                )
+            if not self._busy and count > depth + 1:
+                return SetParametersResult(
+                    successful=False, reason=f"a batch of {count} genomes exceeds queue + 1 = {depth + 1}"
                 )
             if "config" in updates:
                 try:
@@ -130,18 +155,25 @@ class SimNode(StrictParameters, Node):
                     parse_conditions(updates["conditions"].value)
                 except ValueError as exc:
                     return SetParametersResult(successful=False, reason=f"invalid conditions: {exc}")
-            if "genome" not in updates:
+            if not count:
                 self._config = config
                 return SetParametersResult(successful=True)
             if config is None:
                 return SetParametersResult(
                     successful=False, reason="no config: set the `config` parameter first"
                 )
-            loci = updates["genome"].value
-            try:
-                spec = decode_for(config, list(loci or []))
-            except (TypeError, ValueError) as exc:
-                return SetParametersResult(successful=False, reason=f"invalid genome: {exc}")
+            if "genome" in updates:
+                rows = [list(updates["genome"].value or [])]
+            else:
+                flat, n = list(updates["genomes"].value), genome_length(config.body)
+                rows = [flat[i : i + n] for i in range(0, len(flat), n)]
+            specs = []
+            for i, loci in enumerate(rows):
+                try:
+                    specs.append(decode_for(config, loci))
+                except (TypeError, ValueError) as exc:
+                    which = "" if "genome" in updates else f" {i} of the batch"
+                    return SetParametersResult(successful=False, reason=f"invalid genome{which}: {exc}")
             text = (
                 updates["conditions"].value
                 if "conditions" in updates
@@ -149,11 +181,15 @@ class SimNode(StrictParameters, Node):
             )
             conditions = (text, parse_conditions(text)) if text else None
             self._config = config
-            self._episode += 1
-            job = (config, list(loci), spec, self._episode, conditions)
+            jobs = []
+            for loci, spec in zip(rows, specs, strict=True):
+                self._episode += 1
+                jobs.append((config, [float(x) for x in loci], spec, self._episode, conditions))
             if self._busy:
-                self._queued.append(job)
+                self._queued.extend(jobs)
                 return SetParametersResult(successful=True)
+            job, rest = jobs[0], jobs[1:]
+            self._queued.extend(rest)
             self._busy = True
         threading.Thread(target=self._run_all, args=(job,), daemon=True).start()
         return SetParametersResult(successful=True)
@@ -211,6 +247,23 @@ class SimNode(StrictParameters, Node):
             if conditions is not None:
                 record["condition_set"] = conditions[0]
         return record
+
+
+def _batch_size(updates: dict, config: ExperimentConfig | None) -> int | str:
+    """Genomes the update sends (0: none), or why the `genomes` batch is malformed."""
+    if "genome" in updates:
+        return 1
+    if "genomes" not in updates:
+        return 0
+    flat = updates["genomes"].value
+    if config is None:
+        return "no config: set the `config` parameter first"
+    if not flat:
+        return "invalid genomes: empty batch"
+    n = genome_length(config.body)
+    if len(flat) % n:
+        return f"invalid genomes: {len(flat)} loci is not a multiple of the genome length {n}"
+    return len(flat) // n
 
 
 def parse_conditions(text: object) -> list[Condition]:
