@@ -33,12 +33,17 @@ pair crossover mask, unpaired-copy mask and donor, mutation mask, mutation level
 generation ``g`` is reconstructed exactly from ``(seed, g, population of generation g)``
 (:meth:`ElitistGA.from_population`), and resuming gives a bit-identical continuation; no RNG state
 needs to be stored.
+
+Pinned loci (``fixed``, config ``ga.fixed_loci`` / ``ga.actuated_type``): a locus index -> grid value
+that every genome holds. The draws above are unchanged (same order, same shapes); the pinned columns
+are overwritten after the initial draw and after each breeding step, so every other locus is what
+the unpinned GA would have drawn, and resume stays bit-identical.
 """
 
 from __future__ import annotations
 
 import hashlib
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -67,6 +72,21 @@ def population_digest(loci: np.ndarray) -> str:
     return hashlib.sha256(str(levels.shape).encode() + levels.tobytes()).hexdigest()
 
 
+def _fixed_levels(fixed: Mapping[int, float] | None, n_loci: int) -> dict[int, int]:
+    """Pinned loci as index -> grid level; ValueError for an index or value off the genome / grid."""
+    out: dict[int, int] = {}
+    for j, value in (fixed or {}).items():
+        if int(j) != j or not 0 <= j < n_loci:
+            raise ValueError(f"pinned locus index {j!r} is outside 0..{n_loci - 1}")
+        v = float(value)
+        if not (
+            abs(v) <= 1.0 and abs(v * LEVELS_PER_UNIT - round(v * LEVELS_PER_UNIT)) <= GRID_TOLERANCE * 100
+        ):
+            raise ValueError(f"pinned locus {j} = {value!r} is not a grid value in [-1, 1]")
+        out[int(j)] = int(round(v * LEVELS_PER_UNIT))
+    return dict(sorted(out.items()))
+
+
 class ElitistGA:
     """Elite GA over fixed-length genomes on the 0.01 grid; see the module docstring for the rules."""
 
@@ -77,8 +97,12 @@ class ElitistGA:
         crossover_rate: float,
         mutation_rate: float,
         seed: int,
+        fixed: Mapping[int, float] | None = None,
     ) -> None:
-        """Start generation 0 of seed ``seed`` with a uniform random population on the grid."""
+        """Start generation 0 of seed ``seed`` with a uniform random population on the grid.
+
+        ``fixed``: locus index -> grid value in [-1, 1] that every genome keeps (pinned loci).
+        """
         if int(n_loci) != n_loci or n_loci < 1:
             raise ValueError(f"n_loci must be a positive integer, got {n_loci!r}")
         if int(population) != population or population < 2:
@@ -94,8 +118,11 @@ class ElitistGA:
         self.mutation_rate = float(mutation_rate)
         self.seed = int(seed)
         self.generation = 0
+        self._fixed = _fixed_levels(fixed, self.n_loci)
         rng = np.random.default_rng(np.random.SeedSequence(self.seed))
-        self._levels = rng.integers(-MAX_LEVEL, MAX_LEVEL + 1, size=(self.population_size, self.n_loci))
+        self._levels = self._pin(
+            rng.integers(-MAX_LEVEL, MAX_LEVEL + 1, size=(self.population_size, self.n_loci))
+        )
         self._parents: np.ndarray | None = None
         self._copied: np.ndarray | None = None
         self._asked = False
@@ -109,11 +136,13 @@ class ElitistGA:
         crossover_rate: float,
         mutation_rate: float,
         seed: int,
+        fixed: Mapping[int, float] | None = None,
     ) -> ElitistGA:
         """The GA of ``seed`` at ``generation`` whose population (not yet asked) is ``loci``.
 
         ``loci`` has shape (population, n_loci) and must lie on the grid in [-1, 1] (within
-        :data:`GRID_TOLERANCE`; values are snapped to the grid).
+        :data:`GRID_TOLERANCE`; values are snapped to the grid); with ``fixed`` every genome must
+        already hold the pinned values.
         """
         arr = np.asarray(loci, dtype=np.float64)
         if arr.ndim != 2:
@@ -126,8 +155,16 @@ class ElitistGA:
             raise ValueError(
                 f"{len(bad)} loci are off the 0.01 grid in [-1, 1]; first: genome {i} locus {j} = {float(arr[i, j])!r}"
             )
-        ga = cls(arr.shape[1], arr.shape[0], crossover_rate, mutation_rate, seed)
-        ga._levels = to_levels(arr)
+        ga = cls(arr.shape[1], arr.shape[0], crossover_rate, mutation_rate, seed, fixed)
+        levels = to_levels(arr)
+        for j, level in ga._fixed.items():
+            off = np.flatnonzero(levels[:, j] != level)
+            if off.size:
+                raise ValueError(
+                    f"genome {int(off[0])} has locus {j} = {levels[off[0], j] / LEVELS_PER_UNIT}, "
+                    f"but it is pinned to {level / LEVELS_PER_UNIT} (a population from a run without that pin?)"
+                )
+        ga._levels = levels
         ga.generation = int(generation)
         return ga
 
@@ -145,6 +182,7 @@ class ElitistGA:
             "parents": None if self._parents is None else self._parents.tolist(),
             "copied": None if self._copied is None else self._copied.tolist(),
             "asked": self._asked,
+            "fixed": {str(j): level for j, level in self._fixed.items()},
         }
 
     @classmethod
@@ -158,6 +196,7 @@ class ElitistGA:
             state["crossover_rate"],
             state["mutation_rate"],
             state["seed"],
+            {int(j): level / LEVELS_PER_UNIT for j, level in state.get("fixed", {}).items()},
         )
         levels = np.asarray(state["levels"], dtype=np.int64)
         if levels.shape != (ga.population_size, ga.n_loci) or np.abs(levels).max() > MAX_LEVEL:
@@ -170,6 +209,17 @@ class ElitistGA:
         return ga
 
     # ------------------------------------------------------------------------------ ask / tell
+    @property
+    def fixed(self) -> dict[int, float]:
+        """Pinned loci: index -> value (empty when nothing is pinned)."""
+        return {j: level / LEVELS_PER_UNIT for j, level in self._fixed.items()}
+
+    def _pin(self, levels: np.ndarray) -> np.ndarray:
+        """``levels`` with the pinned columns set to their levels (in place; returned)."""
+        for j, level in self._fixed.items():
+            levels[:, j] = level
+        return levels
+
     @property
     def population(self) -> np.ndarray:
         """Current population loci, shape (population, n_loci), float64 on the grid (a copy)."""
@@ -241,7 +291,7 @@ class ElitistGA:
         mutate = rng.random((m, n_loci)) < self.mutation_rate
         fresh = rng.integers(-MAX_LEVEL, MAX_LEVEL + 1, size=(m, n_loci))
         copies = np.where(mutate, fresh, copies)
-        levels = np.concatenate([kept, copies], axis=0)
+        levels = self._pin(np.concatenate([kept, copies], axis=0))
         parents = np.concatenate([order[:k], order[:m]])
         copied = np.concatenate([np.zeros(k, dtype=bool), np.ones(m, dtype=bool)])
         return levels, parents, copied

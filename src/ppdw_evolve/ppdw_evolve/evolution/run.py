@@ -80,7 +80,7 @@ def _is_set(stop_flag: Any) -> bool:
 
 
 def _resume_ga(
-    store: ResultsStore, seed: int, last: int, n_loci: int, ga_cfg: Any
+    store: ResultsStore, seed: int, last: int, n_loci: int, ga_cfg: Any, fixed: dict[int, float]
 ) -> tuple[ElitistGA, list[dict]]:
     """The GA at generation ``last + 1`` rebuilt from the stored generation ``last``."""
     loci, results = store.population(seed, last)
@@ -89,7 +89,12 @@ def _resume_ga(
             f"seed {seed} generation {last} in {store.path} has loci of shape {loci.shape}, "
             f"expected ({ga_cfg.population}, {n_loci})"
         )
-    ga = ElitistGA.from_population(loci, last, ga_cfg.crossover_rate, ga_cfg.mutation_rate, seed)
+    try:
+        ga = ElitistGA.from_population(loci, last, ga_cfg.crossover_rate, ga_cfg.mutation_rate, seed, fixed)
+    except ValueError as exc:
+        raise StoreError(
+            f"cannot resume seed {seed} after generation {last} in {store.path}: {exc}"
+        ) from None
     ga.ask()
     ga.tell([float(r["fitness"]) for r in results])
     state = store.ga_state(seed, last)
@@ -160,13 +165,13 @@ def _results(run: _SeedRun, batch: Batch) -> tuple[list[dict], int]:
 
 
 def _start(store: ResultsStore, seed: int, seed_index: int, last: int | None, n_loci: int, ga_cfg: Any,
-           reuse: bool) -> _SeedRun:  # fmt: skip
+           reuse: bool, fixed: dict[int, float]) -> _SeedRun:  # fmt: skip
     """The seed's run state: a new GA, or the one rebuilt from its last committed generation."""
     cache: dict[bytes, dict] | None = {} if reuse else None
     if last is None:
-        ga = ElitistGA(n_loci, ga_cfg.population, ga_cfg.crossover_rate, ga_cfg.mutation_rate, seed)
+        ga = ElitistGA(n_loci, ga_cfg.population, ga_cfg.crossover_rate, ga_cfg.mutation_rate, seed, fixed)
         return _SeedRun(seed, seed_index, ga, None, cache)
-    ga, prev = _resume_ga(store, seed, last, n_loci, ga_cfg)
+    ga, prev = _resume_ga(store, seed, last, n_loci, ga_cfg, fixed)
     if cache is not None:
         prev_loci, _ = store.population(seed, last)
         cache.update(zip((r.tobytes() for r in to_levels(prev_loci)), prev, strict=True))
@@ -199,6 +204,7 @@ def run_evolution(
     ``n_loci`` defaults to ``ppdw_sim.description.genome.genome_length(config.body)``.
     ``reuse_elite_results`` evaluates only genomes not seen in the previous generation (the kept half
     and unchanged copies reuse their results; valid because evaluation is deterministic).
+    ``config.pinned_loci()`` (``ga.fixed_loci`` / ``ga.actuated_type``) are held by every genome.
     With ``config.perturbations`` every generation is evaluated under its own conditions, drawn from
     (seed, generation) (``ppdw_sim.experiment.perturbation.generation_conditions``), so nothing is reused.
     """
@@ -212,6 +218,8 @@ def run_evolution(
         from ppdw_sim.description.genome import genome_length
 
         n_loci = genome_length(config.body)
+    pins = getattr(config, "pinned_loci", None)  # ga.fixed_loci / ga.actuated_type (ExperimentConfig)
+    fixed: dict[int, float] = pins() if callable(pins) else {}
     total_gens = int(ga_cfg.generations)
     if total_gens < 1:
         raise ValueError(f"generations must be >= 1, got {total_gens}")
@@ -244,7 +252,7 @@ def run_evolution(
         while True:
             while not stopped and waiting and len(in_flight) < limit:
                 seed_index, seed = waiting.pop(0)
-                run = _start(store, seed, seed_index, done_before[seed], n_loci, ga_cfg, reuse)
+                run = _start(store, seed, seed_index, done_before[seed], n_loci, ga_cfg, reuse, fixed)
                 submit_next(run)
             if stopped or not in_flight:
                 break

@@ -219,6 +219,85 @@ def decode_parameters(
     }
 
 
+SELECTOR_LOCUS = "actuated_set"
+"""The joint-type selector of the single-actuator family (Table 9), what ``ga.actuated_type`` pins."""
+
+
+def choice_locus(gene: Gene, index: int) -> float:
+    """The grid value at the centre of a choice gene's interval for selection ``index`` (0..n-1)."""
+    n = int(gene.hi)
+    g = float(quantize(np.array([(2 * index + 1) / n - 1.0]))[0])
+    assert gene.decode(g) == index, (gene, index, g)
+    return g
+
+
+def _locus_index(body: str, key: object) -> int:
+    """The index of a locus named by its gene name or its position (an int or a string of digits)."""
+    names = [g.name for g in gene_table(body)]
+    if isinstance(key, bool):
+        raise ValueError(f"ga.fixed_loci: locus key {key!r} is neither a gene name nor an index")
+    if isinstance(key, str) and key.strip().isdigit():
+        key = int(key)
+    if isinstance(key, int):
+        if not 0 <= key < len(names):
+            raise ValueError(
+                f"ga.fixed_loci: locus index {key} is outside 0..{len(names) - 1} of body {body!r}"
+            )
+        return key
+    if isinstance(key, str) and key in names:
+        return names.index(key)
+    raise ValueError(f"ga.fixed_loci: unknown locus {key!r} of body {body!r}; known: {', '.join(names)}")
+
+
+def _grid_value(key: object, value: object) -> float:
+    """A pinned value checked to be one of the 201 grid values in [-1, 1]."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"ga.fixed_loci.{key}: expected a number in [-1, 1], got {value!r}")
+    if abs(value) > 1.0 + 1e-9 or abs(value * 100.0 - round(value * 100.0)) > 1e-6:
+        raise ValueError(
+            f"ga.fixed_loci.{key}: {value!r} is not one of the 201 grid values -1.00, -0.99, ..., 1.00"
+        )
+    return float(quantize(np.array([value]))[0])
+
+
+def pinned_loci(body: str, fixed: dict | None = None, actuated_type: str = "") -> dict[int, float]:
+    """Locus index -> grid value that the GA keeps fixed (``ga.fixed_loci`` and ``ga.actuated_type``).
+
+    ``fixed`` maps gene names (or indices) to values on the grid; ``actuated_type`` (torso / hip / knee
+    / ankle) pins the single-actuator family's joint-type selector to the centre of that choice.
+    Raises ValueError (one line) for an unknown locus, a value off the grid, or a selector the body
+    lacks.
+    """
+    table = gene_table(body)
+    out: dict[int, float] = {}
+    for key, value in (fixed or {}).items():
+        i = _locus_index(body, key)
+        if i in out:
+            raise ValueError(
+                f"ga.fixed_loci: locus {table[i].name!r} is given twice (as a name and an index)"
+            )
+        out[i] = _grid_value(key, value)
+    if actuated_type:
+        names = [g.name for g in table]
+        if SELECTOR_LOCUS not in names:
+            raise ValueError(
+                f"ga.actuated_type: body {body!r} has no joint-type selector locus ({SELECTOR_LOCUS!r}; "
+                "only biped_single_actuator has one)"
+            )
+        if actuated_type not in SINGLE_ACTUATOR_CHOICES:
+            raise ValueError(
+                f"ga.actuated_type: {actuated_type!r} is not one of {list(SINGLE_ACTUATOR_CHOICES)}"
+            )
+        i = names.index(SELECTOR_LOCUS)
+        g = choice_locus(table[i], SINGLE_ACTUATOR_CHOICES.index(actuated_type))
+        if i in out and int(table[i].decode(out[i])) != SINGLE_ACTUATOR_CHOICES.index(actuated_type):
+            raise ValueError(
+                f"ga.actuated_type: {actuated_type!r} contradicts ga.fixed_loci.{SELECTOR_LOCUS} = {out[i]}"
+            )
+        out.setdefault(i, g)
+    return dict(sorted(out.items()))
+
+
 def random_loci(body: str, rng: np.random.Generator) -> np.ndarray:
     """Uniform random loci on the grid (201 values in [-1, 1])."""
     return rng.integers(-100, 101, size=genome_length(body)) / 100.0

@@ -14,6 +14,7 @@ from typing import Any
 
 import yaml
 
+from ppdw_sim.description.genome import gene_table, pinned_loci
 from ppdw_sim.engines import ENGINE_NAMES
 from ppdw_sim.experiment.kit_config import (
     BOTTLE_BODIES,
@@ -104,6 +105,10 @@ class GAConfig:
     crossover_rate: float = 0.1
     mutation_rate: float = 0.1
     fitness: str = "nominal"  # nominal | worst_case | mean over the perturbations (perturbation.py)
+    # Loci the GA keeps at one value (docs/running.md): gene name -> grid value in [-1, 1].
+    fixed_loci: dict[str, float] = field(default_factory=dict)
+    # The single-actuator family's joint type, pinned (torso / hip / knee / ankle; "" = evolved).
+    actuated_type: str = ""
 
 
 @dataclass(frozen=True)
@@ -136,11 +141,18 @@ class ExperimentConfig:
             d["perturbations"] = self.perturbations.to_dict()
         if d["ga"]["fitness"] == "nominal":
             del d["ga"]["fitness"]
+        for key, unset in (("fixed_loci", {}), ("actuated_type", "")):  # absent: the dict from before them
+            if d["ga"][key] == unset:
+                del d["ga"][key]
         if d["physics"]["mode"] == "paper":  # the default: a stored run config as before the modes
             del d["physics"]["mode"]
         if d["physics"]["compliant_damper"] == "brake":
             del d["physics"]["compliant_damper"]
         return d
+
+    def pinned_loci(self) -> dict[int, float]:
+        """Locus index -> grid value the GA keeps fixed (ga.fixed_loci and ga.actuated_type)."""
+        return pinned_loci(self.body, self.ga.fixed_loci, self.ga.actuated_type)
 
     def physics_summary(self) -> str:
         """One line: the physics mode, engine, time step and ground (for reports)."""
@@ -245,6 +257,10 @@ def _check_ranges(c: ExperimentConfig) -> None:
     need(0.0 <= g.crossover_rate <= 1.0, f"ga.crossover_rate: {g.crossover_rate} not in [0, 1]")
     need(0.0 <= g.mutation_rate <= 1.0, f"ga.mutation_rate: {g.mutation_rate} not in [0, 1]")
     need(g.fitness in FITNESS_MODES, f"ga.fitness: {g.fitness!r} is not one of {list(FITNESS_MODES)}")
+    try:
+        c.pinned_loci()
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
     pert = c.perturbations
     need(
         g.fitness == "nominal" or pert is not None,
@@ -263,6 +279,19 @@ def _check_ranges(c: ExperimentConfig) -> None:
         )
 
 
+def _with_fixed_loci(config: ExperimentConfig, fixed: dict) -> ExperimentConfig:
+    """The config with ga.fixed_loci checked and keyed by gene name (an index key becomes its name)."""
+    if config.body not in BODIES:
+        raise ConfigError(f"body: {config.body!r} is not one of {list(BODIES)}")
+    try:
+        pins = pinned_loci(config.body, fixed)
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None
+    names = [g.name for g in gene_table(config.body)]
+    ga = dataclasses.replace(config.ga, fixed_loci={names[i]: v for i, v in pins.items()})
+    return dataclasses.replace(config, ga=ga)
+
+
 def config_from_dict(data: dict[str, Any], source_path: str = "") -> ExperimentConfig:
     """Validate a config mapping; raises ConfigError naming the offending key."""
     if not isinstance(data, dict):
@@ -274,7 +303,15 @@ def config_from_dict(data: dict[str, Any], source_path: str = "") -> ExperimentC
         if key not in data:
             raise ConfigError(f"{key}: required key missing")
     pert = data.pop("perturbations", None)
+    fixed = None
+    if isinstance(data.get("ga"), dict) and "fixed_loci" in data["ga"]:
+        data["ga"] = dict(data["ga"])
+        fixed = data["ga"].pop("fixed_loci")
+        if not isinstance(fixed, dict):
+            raise ConfigError(f"ga.fixed_loci: expected a mapping of locus name -> value, got {fixed!r}")
     config = _build(ExperimentConfig, servo_defaults(data), "")
+    if fixed:
+        config = _with_fixed_loci(config, fixed)
     if pert is not None:
         try:
             config = dataclasses.replace(config, perturbations=parse_perturbations(pert))
