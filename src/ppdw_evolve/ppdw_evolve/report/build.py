@@ -1,7 +1,8 @@
 """Build ``report.md`` (+ ``report.html``, PNGs, GIF, URDF) for one results database.
 
 Which parts appear depends on the run's body family: Fig. 4 and Tables 6-8 for every run, Figs. 6-7
-for bodies with a hip joint, Table 10 and Fig. 12 for single-actuator runs. A run still in progress
+for bodies with a hip joint, Table 10, Fig. 12 and the share of each actuated type per generation
+for single-actuator runs. A run still in progress
 is reported as far as it got (every read is of committed generations only).
 """
 
@@ -16,7 +17,16 @@ from ppdw_sim.description.control import Oscillator
 from ppdw_sim.engines import other_engine
 
 from ppdw_evolve.report import convergence as conv
-from ppdw_evolve.report import damper_check, data, exp2, paper, passive_swing, robust_fitness, trials
+from ppdw_evolve.report import (
+    damper_check,
+    data,
+    exp2,
+    paper,
+    passive_swing,
+    robust_fitness,
+    trials,
+    type_share,
+)
 from ppdw_evolve.report import figures as figs
 from ppdw_evolve.report import markdown as md
 from ppdw_evolve.report.robustness import (
@@ -325,7 +335,7 @@ def build_report(
         + passive_swing.section(run)
     )
     lines += damper_check.section(run)
-    lines += _table10(run, out) + _pictures(run, out, opt.render)
+    lines += _table10(run, out) + type_share.section(run, out) + _pictures(run, out, opt.render)
     if rep is not None:
         lines += _robustness(run, out, rep) + _convergence(run, out, rep, opt)
     lines += trials.section(db)

@@ -1,4 +1,5 @@
-"""The report's figures (matplotlib, Agg backend): Figs. 4, 6, 7 and 12 of the paper, and robustness.
+"""The report's figures (matplotlib, Agg backend): Figs. 4, 6, 7 and 12 of the paper, robustness, and
+the share of each actuated type per generation (exp2).
 
 Every function writes one PNG and returns its path; inputs are plain data from
 :mod:`ppdw_evolve.report.data`, :mod:`ppdw_evolve.report.sim` and :mod:`ppdw_evolve.report.robustness`.
@@ -14,6 +15,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 from ppdw_evolve.report import paper  # noqa: E402
 from ppdw_evolve.report.sim import Trajectory, spectrum  # noqa: E402
@@ -124,6 +126,46 @@ def fig12_scatter(points: Sequence[dict], path: Path) -> Path:
     elif points:
         ax.set_yscale("symlog", linthresh=0.1)
     ax.legend(fontsize=7)
+    return _save(fig, path)
+
+
+END_COLOURS = {"completed": "tab:green", "fell": "tab:red", "crawled": "tab:purple", "stuck": "tab:grey",
+               "unstable": "black"}  # fmt: skip
+
+
+def type_share_figure(shares, path: Path) -> Path:
+    """Each actuated type's share of the population per generation (mean over seeds thick, seeds thin),
+    and per type how its episodes ended (stacked shares, pooled over seeds): a
+    :class:`~ppdw_evolve.report.type_share.TypeShares`."""
+    from ppdw_evolve.report.type_share import END_LABELS, ENDS, TYPES
+
+    fig = plt.figure(figsize=(9, 6.5))
+    grid = fig.add_gridspec(2, len(TYPES), height_ratios=(1.3, 1.0))
+    top = fig.add_subplot(grid[0, :])
+    g = np.arange(shares.generations)
+    share, mean, ended = shares.share(), shares.mean_share(), shares.end_share()
+    for t, kind in enumerate(TYPES):
+        for i in range(len(shares.seeds)):
+            top.plot(g, share[i, :, t], color=COLOURS[kind], lw=0.4, alpha=0.35)
+        top.plot(g, mean[:, t], color=COLOURS[kind], lw=2, label=kind)
+    top.set_ylim(0, 1)
+    top.xaxis.set_major_locator(MaxNLocator(integer=True))
+    top.set_xlabel("generation")
+    top.set_ylabel("share of the population")
+    top.set_title(f"share of each actuated type per generation ({len(shares.seeds)} seeds)", fontsize=9)
+    top.legend(fontsize=7, ncol=len(TYPES))
+    for t, kind in enumerate(TYPES):
+        ax = fig.add_subplot(grid[1, t])
+        parts = np.nan_to_num(ended[:, t, :])
+        ax.stackplot(g, parts.T, colors=[END_COLOURS[e] for e in ENDS], labels=[END_LABELS[e] for e in ENDS])
+        ax.set_ylim(0, 1)
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.set_title(f"{kind}: how episodes ended", fontsize=8)
+        ax.set_xlabel("generation", fontsize=7)
+        ax.tick_params(labelsize=7)
+        if t == 0:
+            ax.set_ylabel("share of the type's episodes", fontsize=7)
+    fig.axes[-1].legend(fontsize=6, loc="lower right")
     return _save(fig, path)
 
 

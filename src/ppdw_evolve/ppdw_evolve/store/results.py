@@ -469,6 +469,19 @@ class ResultsStore:
         names = [d[0] for d in cur.description]
         return [dict(zip(names, r, strict=True)) for r in cur]
 
+    def individual_columns(self, columns: Sequence[str]) -> Iterator[tuple]:
+        """``(seed, generation, idx, *columns)`` of every committed individual, in key order.
+
+        ``columns``: any of ``loci``, ``parent``, ``copied``, ``result`` and :data:`RESULT_COLUMNS`
+        (a light read for per-generation summaries of large databases).
+        """
+        allowed = ("loci", "parent", "copied", "result", *RESULT_COLUMNS)
+        bad = [c for c in columns if c not in allowed]
+        if bad:
+            raise StoreError(f"individual_columns: unknown column(s) {bad}; allowed: {list(allowed)}")
+        cols = "".join(f", {c}" for c in columns)
+        yield from self._conn.execute(f"SELECT seed, generation, idx{cols} FROM individual ORDER BY 1, 2, 3")
+
     def ga_state(self, seed: int, generation: int) -> dict | None:
         """The GA state stored with a generation, None if there is none."""
         row = self._conn.execute(

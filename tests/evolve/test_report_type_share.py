@@ -1,0 +1,106 @@
+"""Share of each actuated type per generation, from a tiny hand-made exp2 database (known counts)."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+from ppdw_evolve.report import type_share
+from ppdw_evolve.report.data import ReportError, load_run
+from ppdw_evolve.store.results import ResultsStore, StoreError
+from ppdw_sim.description.families import decode_for
+from ppdw_sim.description.genome import gene_table, random_loci
+from ppdw_sim.experiment.config import config_from_dict
+
+BODY = "biped_single_actuator"
+SELECTOR = [g.name for g in gene_table(BODY)].index("actuated_set")
+VALUE = {"torso": -0.75, "hip": -0.25, "knee": 0.25, "ankle": 1.0}  # ankle at the edge of its choice
+CONFIG = config_from_dict({"name": "tiny", "body": BODY, "duration_s": 1.0,
+                           "ga": {"seeds": 2, "generations": 3, "population": 4}})  # fmt: skip
+# (seed, generation): [(type, termination)] per genome; seed 1 stopped after generation 1
+POPS = {
+    (0, 0): [("torso", "fell"), ("torso", None), ("hip", "crawled"), ("knee", "stuck")],
+    (0, 1): [("torso", "crawled"), ("hip", None), ("hip", None), ("ankle", "fell")],
+    (0, 2): [("hip", None), ("hip", None), ("hip", "stuck"), ("ankle", None)],
+    (1, 0): [("torso", "stuck"), ("knee", None), ("knee", None), ("ankle", "unstable")],
+    (1, 1): [("knee", None), ("knee", None), ("knee", "fell"), ("ankle", None)],
+}
+
+
+@pytest.fixture(scope="module")
+def db(tmp_path_factory):
+    path = tmp_path_factory.mktemp("ts") / "tiny.sqlite"
+    rng = np.random.default_rng(0)
+    with ResultsStore.create(path, CONFIG) as store:
+        for (seed, gen), pop in POPS.items():
+            loci = np.array([random_loci(BODY, rng) for _ in pop])
+            loci[:, SELECTOR] = [VALUE[t] for t, _ in pop]
+            results = [
+                {"fitness": -1.0 if end else 1.0, "distance_m": 0.5, "terminated": end} for _, end in pop
+            ]
+            store.commit_generation(seed, gen, loci, results)
+    return path
+
+
+def test_the_selector_values_decode_to_the_types_the_fixture_means():
+    rng = np.random.default_rng(1)
+    for kind, value in VALUE.items():
+        loci = random_loci(BODY, rng)
+        loci[SELECTOR] = value
+        assert type_share.type_of_loci(loci.tolist(), SELECTOR) == kind
+        assert decode_for(CONFIG, loci.tolist()).parameters["actuated_set"] == type_share.TYPES.index(kind)
+
+
+def test_counts_shares_and_endings_per_seed_and_generation(db):
+    s = type_share.read_type_shares(db)
+    assert s.seeds == [0, 1] and s.generations == 3
+    assert s.committed.tolist() == [[True, True, True], [True, True, False]]
+    t = {k: i for i, k in enumerate(type_share.TYPES)}
+    e = {k: i for i, k in enumerate(type_share.ENDS)}
+    assert s.counts[0, 0].tolist() == [2, 1, 1, 0]  # torso, hip, knee, ankle
+    assert s.counts[1, 2].tolist() == [0, 0, 0, 0]
+    share = s.share()
+    assert share[0, 1, t["hip"]] == 0.5 and np.isnan(share[1, 2]).all()
+    mean = s.mean_share()
+    assert mean[0, t["torso"]] == pytest.approx((0.5 + 0.25) / 2)
+    assert mean[2, t["hip"]] == pytest.approx(0.75)  # only seed 0 committed generation 2
+    ended = s.end_share()
+    assert ended[0, t["torso"], e["completed"]] == pytest.approx(1 / 3)  # 1 of 3 torso genomes in gen 0
+    assert ended[0, t["torso"], e["fell"]] == pytest.approx(1 / 3)
+    assert ended[0, t["torso"], e["stuck"]] == pytest.approx(1 / 3)
+    assert ended[0, t["ankle"], e["unstable"]] == 1.0
+    assert np.isnan(ended[2, t["torso"]]).all()  # no torso genome in generation 2
+    assert s.first_absent("torso") == {0: 2, 1: 1}
+    assert s.first_absent("knee") == {0: 1, 1: None}
+
+
+def test_section_writes_the_figure_csv_and_table(db, tmp_path):
+    lines = type_share.section(load_run(str(db)), tmp_path)
+    text = "\n".join(lines)
+    assert "## Share of each actuated type per generation" in text
+    assert (tmp_path / "type_share.png").stat().st_size > 10_000
+    assert "| 0 | 2 | 38 % (33 %) | 12 % (0 %) | 38 % (67 %) | 12 % (0 %) |" in text
+    assert "| 2 | 1 | 0 % (-) | 75 % (67 %) | 0 % (-) | 25 % (100 %) |" in text
+    assert "in 2 of 2 seeds (median generation 1.5); per seed: 0: 2, 1: 1." in text
+    rows = list(csv.DictReader((tmp_path / "type_share.csv").open()))
+    assert len(rows) == 5 * 4
+    first = rows[0]
+    assert (first["seed"], first["generation"], first["type"], first["genomes"]) == ("0", "0", "torso", "2")
+    assert (first["completed"], first["fell"], first["crawled"]) == ("1", "1", "0")
+
+
+def test_other_bodies_have_no_section_and_a_clear_error(tmp_path):
+    cfg = config_from_dict(
+        {"name": "b", "body": "biped", "ga": {"seeds": 1, "generations": 1, "population": 2}}
+    )
+    path = tmp_path / "biped.sqlite"
+    with ResultsStore.create(path, cfg) as store:
+        rng = np.random.default_rng(0)
+        loci = np.array([random_loci("biped", rng) for _ in range(2)])
+        store.commit_generation(0, 0, loci, [{"fitness": 1.0, "terminated": None}] * 2)
+    assert type_share.section(load_run(str(path)), tmp_path) == []
+    with pytest.raises(ReportError, match="no joint-type selector"):
+        type_share.read_type_shares(path)
+    with ResultsStore.open_readonly(path) as store, pytest.raises(StoreError, match="unknown column"):
+        list(store.individual_columns(("loci; DROP TABLE run",)))
