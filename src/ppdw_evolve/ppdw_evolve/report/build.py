@@ -21,6 +21,7 @@ from ppdw_evolve.report import (
     damper_check,
     data,
     exp2,
+    ordering,
     paper,
     passive_swing,
     robust_fitness,
@@ -128,7 +129,8 @@ def _tables678(run: data.RunData, top: int) -> list[str]:
         f"Distance is the COG's forward displacement over {run.config.duration_s:g} s. "
         "Efficiency = equation 2's energy per walking cycle / distance per cycle (J/m); cost of transport = "
         "sum |tau dq| dt / (m g distance). Actuated DOFs count the paper's four types (upper and lower hip = hip).",
-        "", md.table6_ours(rows), "", "The paper's Table 6 (best 9 of 30 seeds, walking > 7 m in 10 s; its "
+        "", md.table6_ours(rows), "", *ordering.embodiment_lines(data.table6_rows(run.walkers, len(run.walkers))),
+        "The paper's Table 6 (best 9 of 30 seeds, walking > 7 m in 10 s; its "
         "efficiency was 'calculated with average torque 25 Nm'):", "", md.table6_paper(), "",
         "## Table 7: compliant joints among those walkers", "",
         f"Counted once per contralateral set, over the {len(counted)} Table 6 walkers that completed their episode "
@@ -139,16 +141,31 @@ def _tables678(run: data.RunData, top: int) -> list[str]:
         "Our reading of the paper's Table 8: fixed if Ce > 100 or Cv >= 10, else free if Ce < 10, else "
         "suspension (10 <= Ce <= 100; the paper prints 10 < Ce, Ce = 10 exactly is what a locus of 0.00 decodes "
         "to). The paper prints no count for free joints: 3 = 14 compliant joints (Table 7) - 5 - 6. Our "
-        "coefficients are N m/rad and N m s/rad (the paper writes N/m, Ns/m) over the same 1e-2..1e4 range.", "",
-        md.table8(data.table8_counts(details)), "", md.table8_details(details), "",
+        "coefficients are N m/rad and N m s/rad (the paper writes N/m, Ns/m) over the same 1e-2..1e4 range. "
+        "The paper's biped has no torso joint in Tables 7-8, so its count compares with the column without "
+        f"the torso. {_random_classes(run.body)}", "",
+        md.table8(data.table8_counts(details), data.table8_counts(details, without=("torso",))), "",
+        md.table8_details(details), "",
     ]  # fmt: skip
+
+
+def _random_classes(body: str) -> str:
+    """The classes of a random compliant joint (uniform loci), from the decoder: the baseline of Table 8."""
+    try:
+        shares = data.random_class_shares(body)
+    except ValueError:
+        return ""
+    parts = ", ".join(f"{100 * shares[c]:.1f} % {c}" for c in data.CLASSES)
+    return (f"Baseline: a compliant joint set with uniform random loci (a generation-0 genome's) is {parts} "
+            "(exact over the 201 x 201 elasticity/viscosity locus pairs, decoded by this family's genes).")  # fmt: skip
 
 
 def _figs67(run: data.RunData, active_run: data.RunData | None, out: Path) -> list[str]:
     head = ["## Figs. 6 and 7: hip and knee angles and their spectra", ""]
     if not run.walkers or not plotted_joints(run.walkers[0].spec):
         return head + [f"Not applicable: the `{run.body}` body has no hip/knee joint.", ""]
-    pairs = [("compliant walker", data.best_compliant(run.walkers), run)]
+    compliant, knee_compliant = data.best_compliant_knee(run.walkers)
+    pairs = [("compliant walker", compliant, run)]
     active_src = active_run if active_run is not None else run
     pairs.append(("active-only walker", data.best_active(active_src.walkers), active_src))
     trajs, used, notes = [], [], []
@@ -186,8 +203,21 @@ def _figs67(run: data.RunData, active_run: data.RunData | None, out: Path) -> li
         "oscillator frequency 1/T (Hz)",
         "DFT amplitude at 2 Hz (deg)",
     ]
+    if compliant is None:
+        caption = "No walker of this run has a compliant joint."
+    elif knee_compliant:
+        caption = (
+            f"The compliant walker (seed {compliant.seed}) is the best walker whose knee is compliant, as "
+            "the paper's is, so its knee moves only as the body and ground move it."
+        )
+    else:
+        caption = (
+            f"**No walker of this run has a compliant knee**: the compliant walker shown (seed "
+            f"{compliant.seed}) drives its knee with an oscillator, so its knee spectrum (and any 2 Hz "
+            "component in it) is not the paper's passive knee."
+        )
     return head + notes + [
-        "", md.image("fig6_angles.png", "Fig. 6"), "", md.image("fig7_spectra.png", "Fig. 7"), "",
+        "", md.image("fig6_angles.png", "Fig. 6"), "", md.image("fig7_spectra.png", "Fig. 7"), "", caption, "",
         md.table(head6, rows), "",
         "The paper (section 3.3) reads the compliant walker's knee as driven by the other joints' "
         "oscillators (self-regulation) and its 2 Hz component as impact absorption (self-stabilization).", "",
@@ -208,7 +238,7 @@ def _table10(run: data.RunData, out: Path) -> list[str]:
         "efficiency = that energy / distance (= equation 3, in kJ/m). Exploits (faster than "
         f"{data.EXPLOIT_SPEED_M_S:g} m/s) are counted under their type but never taken as its best, and left out "
         "of Fig. 12.", "",
-        md.table10(t10, run.config.duration_s), "", md.image("fig12_energy_distance.png", "Fig. 12"), "",
+        md.table10(t10, run.config.duration_s), "", *ordering.type_ordering_lines(t10), md.image("fig12_energy_distance.png", "Fig. 12"), "",
         "One marker per seed's best walker (hollow: it fell or got stuck; its energy is up to then); grey stars: "
         "the paper's Table 10 best walkers. The paper places hip walkers around the centre, knee walkers around "
         "zero, ankle walkers at the left bottom and torso walkers at the bottom.", "",

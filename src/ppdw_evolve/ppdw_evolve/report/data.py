@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from ppdw_sim.description.body import WalkerSpec
 from ppdw_sim.description.control import Compliance
 from ppdw_sim.description.families import decode_for
-from ppdw_sim.description.genome import BIPED_SETS, QUADRUPED_SETS
+from ppdw_sim.description.genome import BIPED_SETS, QUADRUPED_SETS, Gene, gene_table
 from ppdw_sim.experiment.config import ConfigError, ExperimentConfig, config_from_dict
 
 from ppdw_evolve.report import paper
@@ -283,9 +283,32 @@ def table8_details(walkers: Sequence[Walker]) -> list[dict]:
     return out
 
 
-def table8_counts(details: Sequence[dict]) -> dict[str, int]:
-    """Table 8: number of compliant joint sets in each class."""
-    return {c: sum(1 for d in details if d["class"] == c) for c in CLASSES}
+def table8_counts(details: Sequence[dict], without: Sequence[str] = ()) -> dict[str, int]:
+    """Table 8: number of compliant joint sets in each class (sets named in ``without`` not counted;
+    the paper's Table 8 has no torso joint, so ``without=("torso",)`` is its count)."""
+    return {c: sum(1 for d in details if d["class"] == c and d["set"] not in without) for c in CLASSES}
+
+
+def random_class_shares(body: str = "biped") -> dict[str, float]:
+    """Table 8 class shares of a compliant joint set whose elasticity and viscosity loci are uniform on the
+    grid (what a random genome's compliant joint is): exact over the 201 x 201 locus pairs, decoded by the
+    family's own genes (its first ``*.elasticity`` / ``*.viscosity`` pair)."""
+    table = gene_table(body)
+    ce = next((g for g in table if g.name.endswith(".elasticity")), None)
+    cv = next((g for g in table if g.name.endswith(".viscosity")), None)
+    if ce is None or cv is None:
+        raise ValueError(f"body {body!r} has no compliant joint genes")
+    grid = [k / 100.0 for k in range(-100, 101)]
+    counts = dict.fromkeys(CLASSES, 0)
+    for e in _decoded(ce, grid):
+        for v in _decoded(cv, grid):
+            counts[classify_compliance(e, v)] += 1
+    n = len(grid) ** 2
+    return {c: counts[c] / n for c in CLASSES}
+
+
+def _decoded(gene: Gene, grid: Sequence[float]) -> list[float]:
+    return [float(gene.decode(g)) for g in grid]
 
 
 def _best(pool: Sequence[Walker]) -> Walker | None:
@@ -296,6 +319,17 @@ def _best(pool: Sequence[Walker]) -> Walker | None:
 def best_compliant(walkers: Sequence[Walker]) -> Walker | None:
     """The best (non-exploit first) walker with at least one compliant joint."""
     return _best([w for w in walkers if w.compliant_sets])
+
+
+KNEE_SET = "knee"
+
+
+def best_compliant_knee(walkers: Sequence[Walker]) -> tuple[Walker | None, bool]:
+    """Figs. 6-7's compliant walker: the best (non-exploit first) walker whose knee is compliant, and True;
+    if none has a compliant knee, the best walker with any compliant joint, and False (its knee is an
+    oscillator, so its knee spectrum says nothing about passive knee swing)."""
+    knee = _best([w for w in walkers if KNEE_SET in w.compliant_sets])
+    return (knee, True) if knee is not None else (best_compliant(walkers), False)
 
 
 def best_active(walkers: Sequence[Walker]) -> Walker | None:

@@ -78,13 +78,24 @@ def table7(ours: dict[str, int], n_walkers: int, biped: bool = True) -> str:
     return table(["joint set", f"ours (of {n_walkers} walkers)", "paper (of 9)"], rows)
 
 
-def table8(ours: dict[str, int]) -> str:
-    """Table 8: compliant joint classes, ours beside the paper's."""
+def table8(ours: dict[str, int], without_torso: dict[str, int] | None = None) -> str:
+    """Table 8: compliant joint classes, ours (all sets, and without the torso as the paper counts) beside
+    the paper's, with the free + suspension share of each column."""
+    cols = [ours] + ([without_torso] if without_torso is not None else [])
     rows = []
     for c in CLASSES:
         ref = f"{paper.TABLE8[c]}" + (" (inferred)" if c == "free" and paper.TABLE8_FREE_INFERRED else "")
-        rows.append([c, CLASS_CONDITIONS[c], ours[c], ref])
-    return table(["class", "condition (Ce N m/rad, Cv N m s/rad)", "ours", "paper"], rows)
+        rows.append([c, CLASS_CONDITIONS[c], *[col[c] for col in cols], ref])
+    rows.append(["free + suspension", "", *[_soft_share(col) for col in cols], _soft_share(paper.TABLE8)])
+    head = ["class", "condition (Ce N m/rad, Cv N m s/rad)", "ours (every compliant set)"]
+    if without_torso is not None:
+        head.append("ours (without the torso)")
+    return table([*head, "paper (no torso joint)"], rows)
+
+
+def _soft_share(counts: dict[str, int]) -> str:
+    n = sum(counts[c] for c in CLASSES)
+    return "-" if not n else f"{100 * (counts['free'] + counts['suspension']) / n:.0f} %"
 
 
 def table8_details(details: Sequence[dict]) -> str:

@@ -20,10 +20,18 @@ from ppdw_sim.experiment.config import ExperimentConfig
 from ppdw_sim.simulation import Episode
 
 from ppdw_evolve.report import paper
-from ppdw_evolve.report.data import RunData, classify_compliance, compliant_sets, finite
+from ppdw_evolve.report.data import (
+    CLASSES,
+    RunData,
+    classify_compliance,
+    compliant_sets,
+    finite,
+    random_class_shares,
+)
 from ppdw_evolve.report.exp2 import single_actuator_type
 
 TYPES = paper.TABLE10_TYPES
+BODY = "biped_single_actuator"
 
 
 @dataclass
@@ -34,6 +42,7 @@ class RandomCompletion:
     completed: Counter = field(default_factory=Counter)
     forward: Counter = field(default_factory=Counter)  # completed and distance > FORWARD_M
     terminations: Counter = field(default_factory=Counter)
+    classes: Counter = field(default_factory=Counter)  # Table 8 classes of their compliant joint sets
 
 
 FORWARD_M = 0.1
@@ -48,6 +57,8 @@ def random_completion(config: ExperimentConfig, n: int, seed: int) -> RandomComp
         spec = decode_for(config, loci)
         r = Episode(spec, config).run().to_dict()  # what evaluate_loci does, without decoding twice
         t = SINGLE_ACTUATOR_CHOICES[int(spec.parameters["actuated_set"])]
+        for c in compliant_sets(spec).values():
+            out.classes[classify_compliance(c.elasticity, c.viscosity)] += 1
         out.total[t] += 1
         out.terminations[r["terminated"] or "completed"] += 1
         if r["terminated"] is None:
@@ -134,6 +145,23 @@ def _f(x: float | None, digits: int = 2) -> str:
     return "-" if x is None else f"{x:.{digits}f}"
 
 
+def fixed_share_lines(summaries: Sequence[SettingSummary], randoms: dict[str, RandomCompletion]) -> list[str]:
+    """How many random compliant joint sets are already "fixed": the decoder's exact share, and the
+    counts over these random genomes' compliant sets (per setting: the same genomes, so the same counts)."""
+    exact = random_class_shares(BODY)
+    lines = [
+        "Table 8 classes of random compliant joint sets. Decoder (exact over the 201 x 201 uniform locus pairs): "
+        + ", ".join(f"{100 * exact[c]:.1f} % {c}" for c in CLASSES) + ".",
+    ]  # fmt: skip
+    r = next((randoms[s.name] for s in summaries if s.name in randoms), None)
+    n = sum(r.classes.values()) if r is not None else 0
+    if n:  # every setting draws the same random genomes (same seed, same body): one count
+        counts = " / ".join(str(r.classes[c]) for c in CLASSES)
+        lines.append(f"Sampled: the {sum(r.total.values())} random genomes' {n} compliant joint sets are free / "
+                     f"suspension / fixed {counts} ({100 * r.classes['fixed'] / n:.0f} % fixed).")  # fmt: skip
+    return lines
+
+
 def markdown_tables(
     summaries: Sequence[SettingSummary], randoms: dict[str, RandomCompletion], n_random: int
 ) -> str:
@@ -152,6 +180,7 @@ def markdown_tables(
         cells = [f"{r.completed[t]}/{r.total[t]} ({r.forward[t]})" for t in TYPES]
         term = ", ".join(f"{k} {v}" for k, v in sorted(r.terminations.items()))
         lines.append(f"| {s.name} | " + " | ".join(cells) + f" | {sum(r.completed.values())} | {term} |")
+    lines += ["", *fixed_share_lines(summaries, randoms)]
     lines += [
         "",
         "### Evolution: best walker of each seed",

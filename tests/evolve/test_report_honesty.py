@@ -1,0 +1,124 @@
+"""Issue 24's "reading them honestly" fixes: the energy orderings (measured torques first), Table 8 with
+and without the torso, Figs. 6-7's compliant walker with a compliant knee, the random "fixed" share."""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import numpy as np
+import pytest
+from ppdw_evolve.report import build, ordering
+from ppdw_evolve.report.data import (
+    RunData,
+    Walker,
+    best_compliant_knee,
+    classify_compliance,
+    compliant_sets,
+    random_class_shares,
+    table8_counts,
+)
+from ppdw_evolve.report.markdown import table8
+from ppdw_evolve.report.sensitivity import RandomCompletion, SettingSummary, fixed_share_lines
+from ppdw_sim.description.families import decode
+from ppdw_sim.description.genome import random_loci
+from ppdw_sim.experiment.config import config_from_dict
+from sim_fixtures import named_loci
+
+
+def test_spearman_matches_hand_computed_values_with_ties():
+    assert ordering.spearman([1, 2, 3, 4], [1, 3, 2, 4]) == pytest.approx(0.8)
+    assert ordering.spearman([1, 1, 2, 3], [1, 2, 3, 4]) == pytest.approx(4.5 / np.sqrt(4.5 * 5))
+    assert ordering.spearman([4, 3, 2, 1], [1, 2, 3, 4]) == pytest.approx(-1.0)
+    assert ordering.spearman([1, 1, 1], [1, 2, 3]) is None  # constant: undefined
+    assert ordering.spearman([1, 2], [2, 1]) is None
+    assert ordering.ranks([5, 1, 5, 2]).tolist() == [3.5, 1.0, 3.5, 2.0]
+
+
+def _row(dofs, measured, at25, status="completed"):
+    return {"actuated_dofs": dofs, "efficiency_j_per_m": measured, "efficiency_25nm_j_per_m": at25, "status": status}
+
+
+def test_embodiment_ordering_puts_the_measured_torques_first_and_the_25nm_convention_beside():
+    # 25 N m rises with the DOFs by construction; the measured efficiencies do not
+    rows = [_row(1, 900.0, 100.0), _row(2, 500.0, 200.0), _row(3, 300.0, 300.0), _row(4, 700.0, 400.0),
+            _row(1, 1.0, 1.0, status="exploit"), _row(2, None, 50.0), _row(4, 5.0, 5.0, status="fell")]  # fmt: skip
+    o = ordering.embodiment_ordering(rows)
+    assert o["n"] == 4 and o["dofs"] == [1, 2, 3, 4]
+    assert o["efficiency_25nm_j_per_m"]["rho"] == pytest.approx(1.0)
+    assert o["efficiency_j_per_m"]["rho"] == pytest.approx(-0.4)
+    assert o["efficiency_j_per_m"]["median_by_dofs"] == {1: 900.0, 2: 500.0, 3: 300.0, 4: 700.0}
+    text = "\n".join(ordering.embodiment_lines(rows))
+    measured_at, conv_at = text.index("| measured torques | -0.40 |"), text.index("| 25 N m convention | +1.00 |")
+    assert measured_at < conv_at
+    assert "Not testable" in "\n".join(ordering.embodiment_lines(rows[:2]))
+
+
+def test_type_ordering_ranks_our_types_beside_the_papers():
+    t10 = {"hip": {"efficiency_kj_per_m": 1.0, "efficiency_25nm_kj_per_m": 3.0},
+           "knee": {"efficiency_kj_per_m": 2.0, "efficiency_25nm_kj_per_m": None},
+           "ankle": {"efficiency_kj_per_m": 0.5, "efficiency_25nm_kj_per_m": 2.0},
+           "torso": {"efficiency_kj_per_m": 4.0, "efficiency_25nm_kj_per_m": 1.0}}  # fmt: skip
+    o = ordering.type_ordering(t10)
+    assert o["paper"] == ["torso", "ankle", "hip"]  # 13.1 < 15.4 < 39.4 kJ/m
+    assert o["measured"] == ["ankle", "hip", "knee", "torso"]
+    assert o["measured_n"] == 3 and o["measured_rho"] == pytest.approx(-0.5)  # torso least efficient here
+    assert o["25nm"] == ["torso", "ankle", "hip"] and o["25nm_rho"] == pytest.approx(1.0)
+    text = "\n".join(ordering.type_ordering_lines(t10))
+    assert "| ours, measured torques | ankle < hip < knee < torso | -0.50 | 3 |" in text
+
+
+def test_table8_counts_with_and_without_the_torso():
+    details = [{"set": s, "class": c} for s, c in
+               (("torso", "free"), ("torso", "fixed"), ("knee", "fixed"), ("ankle", "suspension"), ("knee", "free"))]  # fmt: skip
+    everything, no_torso = table8_counts(details), table8_counts(details, without=("torso",))
+    assert everything == {"free": 2, "suspension": 1, "fixed": 2}
+    assert no_torso == {"free": 1, "suspension": 1, "fixed": 1}
+    text = table8(everything, no_torso)
+    assert "ours (every compliant set) | ours (without the torso) | paper (no torso joint)" in text
+    assert "| free + suspension |  | 60 % | 67 % | 57 % |" in text
+
+
+def test_random_fixed_share_is_the_decoders_and_matches_a_sample():
+    shares = random_class_shares("biped")
+    # Ce = 10 ** (1 + 3 g) > 100 for 67 of the 201 loci (g >= 0.34), Cv >= 10 for 101 (g >= 0)
+    assert shares["fixed"] == pytest.approx(1 - (134 / 201) * (100 / 201))
+    assert shares["free"] == pytest.approx(100 * 100 / 201**2)
+    assert shares["suspension"] == pytest.approx(34 * 100 / 201**2)
+    rng, seen = np.random.default_rng(5), Counter()
+    for _ in range(300):
+        for c in compliant_sets(decode("biped", random_loci("biped", rng).tolist())).values():
+            seen[classify_compliance(c.elasticity, c.viscosity)] += 1
+    n = sum(seen.values())
+    assert n > 500 and abs(seen["fixed"] / n - shares["fixed"]) < 0.05
+    with pytest.raises(ValueError, match="no compliant joint genes"):
+        random_class_shares("biped_active")
+
+
+def test_sensitivity_prints_the_decoders_fixed_share_and_the_sampled_one():
+    s = SettingSummary("sens_x", "", 1, Counter(), Counter(), {}, Counter(), None)
+    r = RandomCompletion(total=Counter(hip=3), classes=Counter(free=2, suspension=1, fixed=7))
+    text = "\n".join(fixed_share_lines([s], {"sens_x": r}))
+    assert "24.8 % free, 8.4 % suspension, 66.8 % fixed" in text
+    assert "the 3 random genomes' 10 compliant joint sets are free / suspension / fixed 2 / 1 / 7 (70 % fixed)" in text
+
+
+def _biped_walker(seed, fitness, knee_actuated):
+    loci = named_loci("biped", exact={"knee.actuated": 1.0 if knee_actuated else -1.0, "upper_hip.actuated": 1.0},
+                      suffix={"actuated": -1.0})  # fmt: skip
+    spec = decode("biped", loci)
+    assert ("knee" in compliant_sets(spec)) == (not knee_actuated)
+    result = {"fitness": fitness, "distance_m": fitness, "sim_time_s": 0.3, "terminated": None}
+    return Walker(seed, 0, 0, loci, result, spec)
+
+
+def test_figs67_compliant_walker_is_one_whose_knee_is_compliant(tmp_path):
+    knee_driven, knee_free = _biped_walker(0, 5.0, knee_actuated=True), _biped_walker(1, 2.0, knee_actuated=False)
+    assert best_compliant_knee([knee_driven, knee_free]) == (knee_free, True)
+    assert best_compliant_knee([knee_driven]) == (knee_driven, False)
+    config = config_from_dict({"name": "figs67", "body": "biped", "duration_s": 0.3})
+    run = RunData("x.sqlite", {"config_name": "figs67"}, config, [0, 1], {}, [knee_driven, knee_free])
+    text = "\n".join(build._figs67(run, None, tmp_path))
+    assert "compliant walker: seed 1 " in text and "is the best walker whose knee is compliant" in text
+    run.walkers = [knee_driven]
+    text = "\n".join(build._figs67(run, None, tmp_path))
+    assert "**No walker of this run has a compliant knee**" in text and "(seed 0) drives its knee" in text
