@@ -16,7 +16,7 @@ from ppdw_sim.description.families import decode
 
 REPO = Path(__file__).resolve().parents[2]
 FIGURES = ("fig4_fitness.png", "fig6_angles.png", "fig7_spectra.png", "fig12_energy_distance.png",
-           "best_walker_filmstrip.png", "robustness.png", "convergence.png")  # fmt: skip
+           "best_walker_filmstrip.png", "robustness.png", "convergence.png", "type_share.png")  # fmt: skip
 
 
 class _Stop(Exception):
@@ -125,9 +125,16 @@ def test_report_from_tiny_real_run(runs, tmp_path, capsys):
     assert [r[2] for r in t7[:-1]] == ["-", "4", "1", "7", "2"]
     # Table 8: three classes (paper 3 inferred / 5 / 6) and one detail row per compliant set.
     t8 = t["Table 8: compliant joints classified by elasticity Ce and viscosity Cv"]
-    assert [r[0] for r in t8] == ["free", "suspension", "fixed"]
-    assert [r[3] for r in t8] == ["3 (inferred)", "5", "6"]
-    assert sum(int(r[2]) for r in t8) == n_compliant
+    assert [r[0] for r in t8] == ["free", "suspension", "fixed", "free + suspension"]
+    assert [r[4] for r in t8] == ["3 (inferred)", "5", "6", "57 %"]
+    assert sum(int(r[2]) for r in t8[:3]) == n_compliant
+    no_torso = sum(len(set(compliant_sets(s)) - {"torso"}) for s in specs)
+    assert sum(int(r[3]) for r in t8[:3]) == no_torso  # the paper's count: no torso joint
+    assert "% fixed (exact over the 201 x 201" in md
+    # the energy ordering: one actuated type per single-actuator walker, so not testable by DOFs; by type instead
+    assert "### Does efficiency rise with the actuated types? (measured torques first)" in md
+    assert [r[0] for r in t["Table 10 and Fig. 12: single-actuator walkers by actuated joint #2"]] == [
+        "ours, measured torques", "ours, 25 N m convention", "paper (Table 10)"]  # fmt: skip
     assert len(t["Table 8: compliant joints classified by elasticity Ce and viscosity Cv #2"]) == max(
         1, n_compliant
     )
@@ -143,6 +150,10 @@ def test_report_from_tiny_real_run(runs, tmp_path, capsys):
     for r, (_, knee) in zip(rows, knees, strict=True):
         assert float(r[2]) == pytest.approx(knee.elasticity, rel=0.06)
         assert float(r[3]) == pytest.approx(knee.viscosity, rel=0.06)
+    # Share of each actuated type per generation: 3 generations, every seed's 6 genomes counted
+    ts = t["Share of each actuated type per generation"]
+    assert [r[:2] for r in ts] == [["0", "3"], ["1", "3"], ["2", "3"]]
+    assert (out / "type_share.csv").read_text().count("\n") == 1 + 3 * 3 * 4
     # Table 10: four types, seeds add up to the run's seeds; the paper's numbers beside.
     t10 = t["Table 10 and Fig. 12: single-actuator walkers by actuated joint"]
     assert [r[0] for r in t10] == ["hip", "knee", "ankle", "torso"]

@@ -35,7 +35,12 @@ def test_spearman_matches_hand_computed_values_with_ties():
 
 
 def _row(dofs, measured, at25, status="completed"):
-    return {"actuated_dofs": dofs, "efficiency_j_per_m": measured, "efficiency_25nm_j_per_m": at25, "status": status}
+    return {
+        "actuated_dofs": dofs,
+        "efficiency_j_per_m": measured,
+        "efficiency_25nm_j_per_m": at25,
+        "status": status,
+    }
 
 
 def test_embodiment_ordering_puts_the_measured_torques_first_and_the_25nm_convention_beside():
@@ -48,7 +53,10 @@ def test_embodiment_ordering_puts_the_measured_torques_first_and_the_25nm_conven
     assert o["efficiency_j_per_m"]["rho"] == pytest.approx(-0.4)
     assert o["efficiency_j_per_m"]["median_by_dofs"] == {1: 900.0, 2: 500.0, 3: 300.0, 4: 700.0}
     text = "\n".join(ordering.embodiment_lines(rows))
-    measured_at, conv_at = text.index("| measured torques | -0.40 |"), text.index("| 25 N m convention | +1.00 |")
+    measured_at, conv_at = (
+        text.index("| measured torques | -0.40 |"),
+        text.index("| 25 N m convention | +1.00 |"),
+    )
     assert measured_at < conv_at
     assert "Not testable" in "\n".join(ordering.embodiment_lines(rows[:2]))
 
@@ -99,7 +107,10 @@ def test_sensitivity_prints_the_decoders_fixed_share_and_the_sampled_one():
     r = RandomCompletion(total=Counter(hip=3), classes=Counter(free=2, suspension=1, fixed=7))
     text = "\n".join(fixed_share_lines([s], {"sens_x": r}))
     assert "24.8 % free, 8.4 % suspension, 66.8 % fixed" in text
-    assert "the 3 random genomes' 10 compliant joint sets are free / suspension / fixed 2 / 1 / 7 (70 % fixed)" in text
+    assert (
+        "the 3 random genomes' 10 compliant joint sets are free / suspension / fixed 2 / 1 / 7 (70 % fixed)"
+        in text
+    )
 
 
 def _biped_walker(seed, fitness, knee_actuated):
@@ -112,7 +123,10 @@ def _biped_walker(seed, fitness, knee_actuated):
 
 
 def test_figs67_compliant_walker_is_one_whose_knee_is_compliant(tmp_path):
-    knee_driven, knee_free = _biped_walker(0, 5.0, knee_actuated=True), _biped_walker(1, 2.0, knee_actuated=False)
+    knee_driven, knee_free = (
+        _biped_walker(0, 5.0, knee_actuated=True),
+        _biped_walker(1, 2.0, knee_actuated=False),
+    )
     assert best_compliant_knee([knee_driven, knee_free]) == (knee_free, True)
     assert best_compliant_knee([knee_driven]) == (knee_driven, False)
     config = config_from_dict({"name": "figs67", "body": "biped", "duration_s": 0.3})

@@ -129,9 +129,9 @@ def _tables678(run: data.RunData, top: int) -> list[str]:
         f"Distance is the COG's forward displacement over {run.config.duration_s:g} s. "
         "Efficiency = equation 2's energy per walking cycle / distance per cycle (J/m); cost of transport = "
         "sum |tau dq| dt / (m g distance). Actuated DOFs count the paper's four types (upper and lower hip = hip).",
-        "", md.table6_ours(rows), "", *ordering.embodiment_lines(data.table6_rows(run.walkers, len(run.walkers))),
-        "The paper's Table 6 (best 9 of 30 seeds, walking > 7 m in 10 s; its "
+        "", md.table6_ours(rows), "", "The paper's Table 6 (best 9 of 30 seeds, walking > 7 m in 10 s; its "
         "efficiency was 'calculated with average torque 25 Nm'):", "", md.table6_paper(), "",
+        *ordering.embodiment_lines(data.table6_rows(run.walkers, len(run.walkers))),
         "## Table 7: compliant joints among those walkers", "",
         f"Counted once per contralateral set, over the {len(counted)} Table 6 walkers that completed their episode "
         "(exploits excluded) "

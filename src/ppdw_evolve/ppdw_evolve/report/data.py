@@ -286,7 +286,7 @@ def table8_details(walkers: Sequence[Walker]) -> list[dict]:
 def table8_counts(details: Sequence[dict], without: Sequence[str] = ()) -> dict[str, int]:
     """Table 8: number of compliant joint sets in each class (sets named in ``without`` not counted;
     the paper's Table 8 has no torso joint, so ``without=("torso",)`` is its count)."""
-    return {c: sum(1 for d in details if d["class"] == c and d["set"] not in without) for c in CLASSES}
+    return {c: sum(1 for d in details if d["class"] == c and d.get("set") not in without) for c in CLASSES}
 
 
 def random_class_shares(body: str = "biped") -> dict[str, float]:

@@ -47,7 +47,7 @@ def spearman(x: Sequence[float], y: Sequence[float]) -> float | None:
 
 
 def embodiment_ordering(rows: Sequence[dict]) -> dict:
-    """Over Table 6's completed (non-exploit) rows with both efficiencies: per efficiency kind, the
+    """Over Table 6 rows (:func:`~ppdw_evolve.report.data.table6_rows`) that completed (no exploits) with both efficiencies: per efficiency kind, the
     Spearman correlation with the actuated DOFs and the median efficiency (J/m) per DOF count."""
     pool = [r for r in rows if r.get("status") == "completed"]
     pool = [r for r in pool if all(_finite(r.get(k)) for k, _ in (MEASURED, AT_25NM))]
@@ -75,7 +75,7 @@ def embodiment_lines(rows: Sequence[dict]) -> list[str]:
     o = embodiment_ordering(rows)
     head = ["### Does efficiency rise with the actuated types? (measured torques first)", ""]
     if o["n"] < 3 or len(o["dofs"]) < 2:
-        return head + [f"Not testable here: {o['n']} completed Table 6 walkers with {len(o['dofs'])} distinct "
+        return head + [f"Not testable here: {o['n']} completed best walkers with {len(o['dofs'])} distinct "
                        "actuated-type count(s) (needs at least 3 walkers and 2 counts).", ""]  # fmt: skip
     table = []
     for key, label in (MEASURED, AT_25NM):
@@ -83,7 +83,7 @@ def embodiment_lines(rows: Sequence[dict]) -> list[str]:
         table.append([label, _rho(o[key]["rho"]), "; ".join(f"{d}: {md.fmt(v, 0)}" for d, v in med.items())])
     return head + [
         f"Spearman rank correlation between the actuated DOFs (the paper's types) and equation 3's efficiency "
-        f"over the {o['n']} completed Table 6 walkers; positive: fewer actuated types, fewer J/m. The primary "
+        f"over the {o['n']} seeds' best walkers that completed their episode (exploits excluded); positive: fewer actuated types, fewer J/m. The primary "
         "test uses the measured torques; the 25 N m convention adds one 25 N m term per actuated joint, so it "
         "favours fewer actuated types by construction.", "",
         md.table(["efficiency from", "Spearman rho", "median J/m by actuated DOFs"], table), "",
