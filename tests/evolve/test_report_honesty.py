@@ -7,7 +7,7 @@ from collections import Counter
 
 import numpy as np
 import pytest
-from ppdw_evolve.report import build, ordering
+from ppdw_evolve.report import figs67, ordering
 from ppdw_evolve.report.data import (
     RunData,
     Walker,
@@ -131,8 +131,8 @@ def test_figs67_compliant_walker_is_one_whose_knee_is_compliant(tmp_path):
     assert best_compliant_knee([knee_driven]) == (knee_driven, False)
     config = config_from_dict({"name": "figs67", "body": "biped", "duration_s": 0.3})
     run = RunData("x.sqlite", {"config_name": "figs67"}, config, [0, 1], {}, [knee_driven, knee_free])
-    text = "\n".join(build._figs67(run, None, tmp_path))
+    text = "\n".join(figs67.section(run, None, tmp_path))
     assert "compliant walker: seed 1 " in text and "is the best walker whose knee is compliant" in text
     run.walkers = [knee_driven]
-    text = "\n".join(build._figs67(run, None, tmp_path))
+    text = "\n".join(figs67.section(run, None, tmp_path))
     assert "**No walker of this run has a compliant knee**" in text and "(seed 0) drives its knee" in text

@@ -12,8 +12,6 @@ import logging
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-from ppdw_sim.description.control import Oscillator
 from ppdw_sim.engines import other_engine
 
 from ppdw_evolve.report import convergence as conv
@@ -21,8 +19,8 @@ from ppdw_evolve.report import (
     damper_check,
     data,
     exp2,
+    figs67,
     ordering,
-    paper,
     passive_swing,
     robust_fitness,
     trials,
@@ -38,16 +36,7 @@ from ppdw_evolve.report.robustness import (
     markdown_table,
     run_robustness,
 )
-from ppdw_evolve.report.sim import (
-    amplitude_at,
-    dominant_frequency_hz,
-    plotted_joints,
-    record_trajectory,
-    render_best,
-    settled_swing,
-    spectrum,
-    write_urdf,
-)
+from ppdw_evolve.report.sim import render_best, write_urdf
 from ppdw_evolve.store.results import code_version
 
 log = logging.getLogger(__name__)
@@ -158,70 +147,6 @@ def _random_classes(body: str) -> str:
     parts = ", ".join(f"{100 * shares[c]:.1f} % {c}" for c in data.CLASSES)
     return (f"Baseline: a compliant joint set with uniform random loci (a generation-0 genome's) is {parts} "
             "(exact over the 201 x 201 elasticity/viscosity locus pairs, decoded by this family's genes).")  # fmt: skip
-
-
-def _figs67(run: data.RunData, active_run: data.RunData | None, out: Path) -> list[str]:
-    head = ["## Figs. 6 and 7: hip and knee angles and their spectra", ""]
-    if not run.walkers or not plotted_joints(run.walkers[0].spec):
-        return head + [f"Not applicable: the `{run.body}` body has no hip/knee joint.", ""]
-    compliant, knee_compliant = data.best_compliant_knee(run.walkers)
-    pairs = [("compliant walker", compliant, run)]
-    active_src = active_run if active_run is not None else run
-    pairs.append(("active-only walker", data.best_active(active_src.walkers), active_src))
-    trajs, used, notes = [], [], []
-    for label, w, src in pairs:
-        if w is None:
-            hint = "" if active_run is not None else " (give an `exp1b_active_only` run with `--active-db`)"
-            notes.append(f"- {label}: none in this run{hint}.")
-            continue
-        name = f"{label} (seed {w.seed}, {w.actuated_type} actuated, fitness {w.fitness:.2f} m)"
-        trajs.append(record_trajectory(w.spec, src.config, name))
-        used.append(w)
-        notes.append(f"- {label}: seed {w.seed} of `{src.info['config_name']}` ({src.config.duration_s:g} s "
-                     f"episodes), {w.status}, fitness {w.fitness:.2f} m.")  # fmt: skip
-    if not trajs:
-        return head + notes + [""]
-    figs.fig6_angles(trajs, out / "fig6_angles.png")
-    figs.fig7_spectra(trajs, out / "fig7_spectra.png")
-    rows = []
-    for t, w in zip(trajs, used, strict=True):
-        controllers = w.spec.controllers
-        for joint, x in t.angles_rad.items():
-            f, a = spectrum(t.t_s, np.degrees(x))
-            at2 = md.fmt(amplitude_at(f, a, paper.FIG7_KNEE_PEAK_HZ))
-            osc = None if not t.cycle_s else 1.0 / t.cycle_s
-            swing = md.fmt(settled_swing(t.t_s, np.degrees(x)))
-            kind = "oscillator" if isinstance(controllers.get(joint), Oscillator) else "compliant"
-            rows.append([t.label.split(" (")[0], joint, kind, swing, md.fmt(dominant_frequency_hz(t.t_s, x)),
-                         md.fmt(osc), at2])  # fmt: skip
-    head6 = [
-        "walker",
-        "joint",
-        "joint is",
-        "swing after 1 s (deg, half peak-to-peak)",
-        "dominant frequency (Hz)",
-        "oscillator frequency 1/T (Hz)",
-        "DFT amplitude at 2 Hz (deg)",
-    ]
-    if compliant is None:
-        caption = "No walker of this run has a compliant joint."
-    elif knee_compliant:
-        caption = (
-            f"The compliant walker (seed {compliant.seed}) is the best walker whose knee is compliant, as "
-            "the paper's is, so its knee moves only as the body and ground move it."
-        )
-    else:
-        caption = (
-            f"**No walker of this run has a compliant knee**: the compliant walker shown (seed "
-            f"{compliant.seed}) drives its knee with an oscillator, so its knee spectrum (and any 2 Hz "
-            "component in it) is not the paper's passive knee."
-        )
-    return head + notes + [
-        "", md.image("fig6_angles.png", "Fig. 6"), "", md.image("fig7_spectra.png", "Fig. 7"), "", caption, "",
-        md.table(head6, rows), "",
-        "The paper (section 3.3) reads the compliant walker's knee as driven by the other joints' "
-        "oscillators (self-regulation) and its 2 Hz component as impact absorption (self-stabilization).", "",
-    ]  # fmt: skip
 
 
 def _table10(run: data.RunData, out: Path) -> list[str]:
@@ -361,7 +286,7 @@ def build_report(
         _fig4(run, out)
         + robust_fitness.section(run)
         + _tables678(run, opt.top)
-        + _figs67(run, active, out)
+        + figs67.section(run, active, out)
         + passive_swing.section(run)
     )
     lines += damper_check.section(run)
