@@ -6,6 +6,7 @@ import threading
 
 import numpy as np
 import pytest
+import yaml
 from ppdw_evolve.evaluation.backends import Evaluator
 from ppdw_evolve.evolution.ga import ElitistGA
 from ppdw_evolve.evolution.run import run_evolution
@@ -58,6 +59,10 @@ def test_fixed_loci_by_name_or_index_are_stored_by_name_and_unset_keys_are_left_
     assert c.pinned_loci() == {0: -1.0, genome_length(BODY) - 1: 0.2}
     again = config_from_dict(c.to_dict())
     assert again == c and again.pinned_loci() == c.pinned_loci()
+    wider = c.with_overrides(seeds=7, population=20)  # the evolve node's overrides keep the pins
+    assert wider.pinned_loci() == c.pinned_loci() and wider.ga.seeds == 7
+    yaml_text = yaml.safe_dump(c.to_dict(), sort_keys=False)  # the config file written beside a ROS run
+    assert config_from_dict(yaml.safe_load(yaml_text)) == c
     plain = cfg().to_dict()["ga"]
     assert "fixed_loci" not in plain and "actuated_type" not in plain  # old stored configs unchanged
 
@@ -149,3 +154,32 @@ def test_a_population_without_the_pin_does_not_resume_silently(tmp_path):
     with ResultsStore.resume(path, plain) as store:  # the store accepts its own config ...
         with pytest.raises(StoreError, match="pinned"):  # ... the GA refuses a population off the pin
             run_evolution(pinned, FakeEvaluator(pinned), store, [0])
+
+
+def test_a_real_tiny_evolve_job_from_a_pinned_config_file(tmp_path):
+    """configs/exp2_single_actuator.yaml plus ga.actuated_type: torso, local backend, real episodes."""
+    from pathlib import Path
+
+    from ppdw_evolve.evolution.job import EvolveJob, JobSettings
+
+    repo = Path(__file__).resolve().parents[2]
+    data = yaml.safe_load((repo / "configs/exp2_single_actuator.yaml").read_text())
+    data["ga"]["actuated_type"] = "torso"
+    path = tmp_path / "exp2_torso_pinned.yaml"
+    path.write_text(yaml.safe_dump(data))
+    db = tmp_path / "pinned.sqlite"
+    settings = JobSettings(config=str(path), backend="local", workers=1, db=str(db), seeds=2, generations=2,
+                           population=4, duration_s=0.3, export_dir=str(tmp_path / "best"))  # fmt: skip
+    job = EvolveJob(settings)
+    try:
+        job.run()
+    finally:
+        job.close()
+    with ResultsStore.open_readonly(db) as store:
+        assert store.config_dict()["ga"]["actuated_type"] == "torso"
+        config = config_from_dict({k: v for k, v in store.config_dict().items() if k != "source_path"})
+        for seed in (0, 1):
+            for g in (0, 1):
+                loci, results = store.population(seed, g)
+                assert {tuple(decode_for(config, row).actuated_sets) for row in loci.tolist()} == {("torso",)}
+                assert len(results) == 4
