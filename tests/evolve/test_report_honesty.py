@@ -136,3 +136,33 @@ def test_figs67_compliant_walker_is_one_whose_knee_is_compliant(tmp_path):
     run.walkers = [knee_driven]
     text = "\n".join(figs67.section(run, None, tmp_path))
     assert "**No walker of this run has a compliant knee**" in text and "(seed 0) drives its knee" in text
+
+
+def test_hip_passive_swing_rows_for_single_actuator_walkers_with_compliant_hips():
+    from ppdw_evolve.report import passive_swing
+
+    body = "biped_single_actuator"
+    config = config_from_dict({"name": "hips", "body": body, "duration_s": 1.5})
+
+    def walker(seed, selector):
+        loci = named_loci(body, exact={"actuated_set": selector, "lower_hip.axis_y": 1.0, "upper_hip.axis_x": 1.0},
+                          suffix={"elasticity": -0.5, "viscosity": -0.5})  # fmt: skip
+        result = {"fitness": 0.5, "distance_m": 0.5, "sim_time_s": 1.5, "terminated": None}
+        return Walker(seed, 0, 0, loci, result, decode(body, loci))
+
+    torso, hip = walker(0, -0.75), walker(1, -0.25)
+    run = RunData("x.sqlite", {"config_name": "hips"}, config, [0, 1], {}, [torso, hip])
+    rows = passive_swing.hip_rows(run)
+    assert [(r[0], r[1], r[3]) for r in rows] == [("0", "torso", "upper_hip"), ("0", "torso", "lower_hip")]
+    assert [r[7] for r in rows] == [
+        "0.00",
+        "1.00",
+    ]  # upper hip axis along x (roll), lower hip along y (pitch)
+    assert all(r[6] == "free" for r in rows)  # Ce = Cv = 10 ** -0.5
+    assert all(float(r[8]) >= 0.0 for r in rows)
+    text = "\n".join(passive_swing.hip_section(run))
+    assert "## Compliant hips: passive swing (section 4.1)" in text
+    run.walkers = [hip]
+    assert "None of this run's best walkers has a compliant hip." in "\n".join(passive_swing.hip_section(run))
+    run.config = config_from_dict({"name": "b", "body": "biped", "duration_s": 1.0})
+    assert passive_swing.hip_section(run) == []

@@ -104,3 +104,16 @@ def test_other_bodies_have_no_section_and_a_clear_error(tmp_path):
         type_share.read_type_shares(path)
     with ResultsStore.open_readonly(path) as store, pytest.raises(StoreError, match="unknown column"):
         list(store.individual_columns(("loci; DROP TABLE run",)))
+
+
+def test_a_pinned_run_says_so_in_the_report_header():
+    from ppdw_evolve.report import build
+    from ppdw_evolve.report.data import RunData
+
+    pinned = config_from_dict(
+        {"name": "p", "body": BODY, "ga": {"actuated_type": "torso", "fixed_loci": {"cycle": 0.5}}}
+    )
+    line = build._pins(RunData("x", {}, pinned, [], {}))
+    assert line[0] == ("**Pinned loci** (held by every genome, not evolved): `ga.actuated_type: torso` (every genome "
+                       "has that joint type); `cycle` = 0.5.")  # fmt: skip
+    assert build._pins(RunData("x", {}, CONFIG, [], {})) == []

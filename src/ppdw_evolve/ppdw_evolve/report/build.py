@@ -75,6 +75,7 @@ def _header(run: data.RunData, reproduced: bool | None) -> list[str]:
              md.table(["", "ours", "paper"], data.scale_rows(run)), ""]  # fmt: skip
     if data.paper_scale(run.body) is None:
         lines += ["The paper gives no GA scale for this body family.", ""]
+    lines += _pins(run)
     now = code_version()
     if now.removesuffix("-dirty") == str(i["code_version"]).removesuffix("-dirty"):
         return lines
@@ -86,6 +87,18 @@ def _header(run: data.RunData, reproduced: bool | None) -> list[str]:
                   f"the run was made with `{i['code_version']}`. If the simulator changed in between, re-simulated "
                   "walkers may not reproduce their stored results (the robustness table flags it).", ""]  # fmt: skip
     return lines
+
+
+def _pins(run: data.RunData) -> list[str]:
+    """A line for a run whose GA held loci fixed (ga.actuated_type / ga.fixed_loci), else nothing."""
+    ga = run.config.ga
+    parts = (
+        [f"`ga.actuated_type: {ga.actuated_type}` (every genome has that joint type)"]
+        if ga.actuated_type
+        else []
+    )
+    parts += [f"`{name}` = {value:g}" for name, value in ga.fixed_loci.items()]
+    return [f"**Pinned loci** (held by every genome, not evolved): {'; '.join(parts)}.", ""] if parts else []
 
 
 def _fig4(run: data.RunData, out: Path) -> list[str]:
@@ -288,6 +301,7 @@ def build_report(
         + _tables678(run, opt.top)
         + figs67.section(run, active, out)
         + passive_swing.section(run)
+        + passive_swing.hip_section(run)
     )
     lines += damper_check.section(run)
     lines += _table10(run, out) + type_share.section(run, out) + _pictures(run, out, opt.render)

@@ -6,6 +6,10 @@ impact absorption (self-stabilization; with the paper's cycles of ~1 s, 2 Hz is 
 walking frequency, one knee flexion per foot impact). Per walker whose knee set is compliant, the
 knee angle is re-simulated and its swing, dominant frequency and DFT amplitudes at 1/T, 2/T and
 2 Hz are tabulated.
+
+For single-actuator runs the same for the hips (section 4.1: the paper's torso walker turns its
+torso's lateral sway into sagittal swing of highly compliant hips): each compliant hip set's swing,
+dominant frequency and how sagittal its evolved axis is.
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ from ppdw_evolve.report import markdown as md
 from ppdw_evolve.report.sim import (
     amplitude_at,
     dominant_frequency_hz,
+    joint_record,
     record_trajectory,
     settled_swing,
     spectrum,
@@ -72,3 +77,59 @@ def section(run: data.RunData) -> list[str]:
     if not rows:
         return head + [intro, "", "None of this run's best walkers has a compliant knee.", ""]
     return head + [intro, "", md.table(HEAD, rows), ""]
+
+
+HIP_JOINTS = {"upper_hip": "upper_hip", "lower_hip": "lower_hip_l"}
+"""The hip sets and the joint of each that is re-simulated (the centre joint; the left leg's)."""
+HIP_HEAD = [
+    "seed", "actuated", "fitness (m)", "hip set", "Ce (N m/rad)", "Cv (N m s/rad)", "class",
+    "axis: sagittal share |a_y|", "swing after 1 s (deg)", "dominant frequency (Hz)", "dominant x T",
+    "DFT at 1/T (deg)",
+]  # fmt: skip
+
+
+def hip_rows(run: data.RunData) -> list[list[str]]:
+    """One row per compliant hip set of each best walker (plausible ones, by seed)."""
+    rows = []
+    for w in sorted(run.walkers, key=lambda w: w.seed):
+        sets = {s: c for s, c in w.compliant_sets.items() if s in HIP_JOINTS}
+        if not sets or not w.plausible_walker:
+            continue
+        rec = joint_record(w.spec, run.config)
+        cycle = w.spec.gait.cycle_s
+        walk_hz = 1.0 / cycle if cycle else None
+        for s, c in sets.items():
+            name = HIP_JOINTS[s]
+            if name not in rec.names:
+                continue
+            joint = next(j for j in w.spec.movable_joints if j.name == name)
+            x = rec.q_rad[:, rec.names.index(name)]
+            deg = np.degrees(x)
+            f, a = spectrum(rec.t_s, deg)
+            dom = dominant_frequency_hz(rec.t_s, x)
+            rows.append([
+                str(w.seed), w.actuated_type, md.fmt(w.fitness), s, md.sci(c.elasticity), md.sci(c.viscosity),
+                data.classify_compliance(c.elasticity, c.viscosity), md.fmt(abs(float(joint.axis[1]))),
+                md.fmt(settled_swing(rec.t_s, deg)), md.fmt(dom),
+                md.fmt(None if dom is None or walk_hz is None else dom / walk_hz), md.fmt(amplitude_at(f, a, walk_hz)),
+            ])  # fmt: skip
+    return rows
+
+
+def hip_section(run: data.RunData) -> list[str]:
+    """Passive hips of single-actuator walkers (the paper's torso walker: a compliant hip turns the torso's
+    lateral sway into sagittal leg swing). Only for runs whose best walkers can have compliant hips."""
+    if run.body != data.SINGLE_ACTUATOR_BODY:
+        return []
+    head = ["## Compliant hips: passive swing (section 4.1)", ""]
+    rows = hip_rows(run)
+    intro = (
+        "Every seed's best walker (completed, not an exploit) whose hip sets are compliant (every type but "
+        "hip), each compliant hip re-simulated. The paper's torso walker has a highly compliant hip for "
+        "sagittal rotation and stiffer knee and ankle: its torso's lateral oscillation becomes sagittal hip "
+        "swing. 'sagittal share' = |y component| of the hip's unit axis (1: pure pitch, sagittal); "
+        "'dominant x T' = 1: the hip swings at the walking frequency."
+    )
+    if not rows:
+        return head + [intro, "", "None of this run's best walkers has a compliant hip.", ""]
+    return head + [intro, "", md.table(HIP_HEAD, rows), ""]
