@@ -55,7 +55,9 @@ def test_actuated_type_pins_the_selector_to_the_centre_of_its_choice(kind):
 
 def test_fixed_loci_by_name_or_index_are_stored_by_name_and_unset_keys_are_left_out():
     c = cfg(fixed_loci={"cycle": 0.2, 0: -1.0})
-    assert c.ga.fixed_loci == {"upper_torso.height": -1.0, "cycle": 0.2}
+    assert c.ga.fixed_loci == (("upper_torso.height", -1.0), ("cycle", 0.2))
+    assert c.to_dict()["ga"]["fixed_loci"] == {"upper_torso.height": -1.0, "cycle": 0.2}
+    assert hash(c) == hash(config_from_dict(c.to_dict()))  # configs stay hashable
     assert c.pinned_loci() == {0: -1.0, genome_length(BODY) - 1: 0.2}
     again = config_from_dict(c.to_dict())
     assert again == c and again.pinned_loci() == c.pinned_loci()

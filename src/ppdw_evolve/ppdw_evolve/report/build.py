@@ -97,7 +97,7 @@ def _pins(run: data.RunData) -> list[str]:
         if ga.actuated_type
         else []
     )
-    parts += [f"`{name}` = {value:g}" for name, value in ga.fixed_loci.items()]
+    parts += [f"`{name}` = {value:g}" for name, value in ga.fixed_loci]
     return [f"**Pinned loci** (held by every genome, not evolved): {'; '.join(parts)}.", ""] if parts else []
 
 

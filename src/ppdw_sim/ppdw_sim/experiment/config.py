@@ -105,8 +105,9 @@ class GAConfig:
     crossover_rate: float = 0.1
     mutation_rate: float = 0.1
     fitness: str = "nominal"  # nominal | worst_case | mean over the perturbations (perturbation.py)
-    # Loci the GA keeps at one value (docs/running.md): gene name -> grid value in [-1, 1].
-    fixed_loci: dict[str, float] = field(default_factory=dict)
+    # Loci the GA keeps at one value (docs/running.md): (gene name, grid value in [-1, 1]) pairs in
+    # gene-table order (a tuple keeps the config hashable; YAML and to_dict() give a mapping).
+    fixed_loci: tuple[tuple[str, float], ...] = ()
     # The single-actuator family's joint type, pinned (torso / hip / knee / ankle; "" = evolved).
     actuated_type: str = ""
 
@@ -141,6 +142,7 @@ class ExperimentConfig:
             d["perturbations"] = self.perturbations.to_dict()
         if d["ga"]["fitness"] == "nominal":
             del d["ga"]["fitness"]
+        d["ga"]["fixed_loci"] = dict(self.ga.fixed_loci)
         for key, unset in (("fixed_loci", {}), ("actuated_type", "")):  # absent: the dict from before them
             if d["ga"][key] == unset:
                 del d["ga"][key]
@@ -152,7 +154,7 @@ class ExperimentConfig:
 
     def pinned_loci(self) -> dict[int, float]:
         """Locus index -> grid value the GA keeps fixed (ga.fixed_loci and ga.actuated_type)."""
-        return pinned_loci(self.body, self.ga.fixed_loci, self.ga.actuated_type)
+        return pinned_loci(self.body, dict(self.ga.fixed_loci), self.ga.actuated_type)
 
     def physics_summary(self) -> str:
         """One line: the physics mode, engine, time step and ground (for reports)."""
@@ -288,7 +290,7 @@ def _with_fixed_loci(config: ExperimentConfig, fixed: dict) -> ExperimentConfig:
     except ValueError as exc:
         raise ConfigError(str(exc)) from None
     names = [g.name for g in gene_table(config.body)]
-    ga = dataclasses.replace(config.ga, fixed_loci={names[i]: v for i, v in pins.items()})
+    ga = dataclasses.replace(config.ga, fixed_loci=tuple((names[i], v) for i, v in pins.items()))
     return dataclasses.replace(config, ga=ga)
 
 
