@@ -1,7 +1,8 @@
 """Build ``report.md`` (+ ``report.html``, PNGs, GIF, URDF) for one results database.
 
 Which parts appear depends on the run's body family: Fig. 4 and Tables 6-8 for every run, Figs. 6-7
-for bodies with a hip joint, Table 10 and Fig. 12 for single-actuator runs. A run still in progress
+for bodies with a hip joint, Table 10, Fig. 12 and the share of each actuated type per generation
+for single-actuator runs. A run still in progress
 is reported as far as it got (every read is of committed generations only).
 """
 
@@ -11,12 +12,20 @@ import logging
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-from ppdw_sim.description.control import Oscillator
 from ppdw_sim.engines import other_engine
 
 from ppdw_evolve.report import convergence as conv
-from ppdw_evolve.report import damper_check, data, exp2, paper, passive_swing, robust_fitness, trials
+from ppdw_evolve.report import (
+    damper_check,
+    data,
+    exp2,
+    figs67,
+    ordering,
+    passive_swing,
+    robust_fitness,
+    trials,
+    type_share,
+)
 from ppdw_evolve.report import figures as figs
 from ppdw_evolve.report import markdown as md
 from ppdw_evolve.report.robustness import (
@@ -27,16 +36,7 @@ from ppdw_evolve.report.robustness import (
     markdown_table,
     run_robustness,
 )
-from ppdw_evolve.report.sim import (
-    amplitude_at,
-    dominant_frequency_hz,
-    plotted_joints,
-    record_trajectory,
-    render_best,
-    settled_swing,
-    spectrum,
-    write_urdf,
-)
+from ppdw_evolve.report.sim import render_best, write_urdf
 from ppdw_evolve.store.results import code_version
 
 log = logging.getLogger(__name__)
@@ -75,6 +75,7 @@ def _header(run: data.RunData, reproduced: bool | None) -> list[str]:
              md.table(["", "ours", "paper"], data.scale_rows(run)), ""]  # fmt: skip
     if data.paper_scale(run.body) is None:
         lines += ["The paper gives no GA scale for this body family.", ""]
+    lines += _pins(run)
     now = code_version()
     if now.removesuffix("-dirty") == str(i["code_version"]).removesuffix("-dirty"):
         return lines
@@ -86,6 +87,18 @@ def _header(run: data.RunData, reproduced: bool | None) -> list[str]:
                   f"the run was made with `{i['code_version']}`. If the simulator changed in between, re-simulated "
                   "walkers may not reproduce their stored results (the robustness table flags it).", ""]  # fmt: skip
     return lines
+
+
+def _pins(run: data.RunData) -> list[str]:
+    """A line for a run whose GA held loci fixed (ga.actuated_type / ga.fixed_loci), else nothing."""
+    ga = run.config.ga
+    parts = (
+        [f"`ga.actuated_type: {ga.actuated_type}` (every genome has that joint type)"]
+        if ga.actuated_type
+        else []
+    )
+    parts += [f"`{name}` = {value:g}" for name, value in ga.fixed_loci]
+    return [f"**Pinned loci** (held by every genome, not evolved): {'; '.join(parts)}.", ""] if parts else []
 
 
 def _fig4(run: data.RunData, out: Path) -> list[str]:
@@ -120,6 +133,7 @@ def _tables678(run: data.RunData, top: int) -> list[str]:
         "sum |tau dq| dt / (m g distance). Actuated DOFs count the paper's four types (upper and lower hip = hip).",
         "", md.table6_ours(rows), "", "The paper's Table 6 (best 9 of 30 seeds, walking > 7 m in 10 s; its "
         "efficiency was 'calculated with average torque 25 Nm'):", "", md.table6_paper(), "",
+        *ordering.embodiment_lines(data.table6_rows(run.walkers, len(run.walkers))),
         "## Table 7: compliant joints among those walkers", "",
         f"Counted once per contralateral set, over the {len(counted)} Table 6 walkers that completed their episode "
         "(exploits excluded) "
@@ -129,59 +143,23 @@ def _tables678(run: data.RunData, top: int) -> list[str]:
         "Our reading of the paper's Table 8: fixed if Ce > 100 or Cv >= 10, else free if Ce < 10, else "
         "suspension (10 <= Ce <= 100; the paper prints 10 < Ce, Ce = 10 exactly is what a locus of 0.00 decodes "
         "to). The paper prints no count for free joints: 3 = 14 compliant joints (Table 7) - 5 - 6. Our "
-        "coefficients are N m/rad and N m s/rad (the paper writes N/m, Ns/m) over the same 1e-2..1e4 range.", "",
-        md.table8(data.table8_counts(details)), "", md.table8_details(details), "",
+        "coefficients are N m/rad and N m s/rad (the paper writes N/m, Ns/m) over the same 1e-2..1e4 range. "
+        "The paper's biped has no torso joint in Tables 7-8, so its count compares with the column without "
+        f"the torso. {_random_classes(run.body)}", "",
+        md.table8(data.table8_counts(details), data.table8_counts(details, without=("torso",))), "",
+        md.table8_details(details), "",
     ]  # fmt: skip
 
 
-def _figs67(run: data.RunData, active_run: data.RunData | None, out: Path) -> list[str]:
-    head = ["## Figs. 6 and 7: hip and knee angles and their spectra", ""]
-    if not run.walkers or not plotted_joints(run.walkers[0].spec):
-        return head + [f"Not applicable: the `{run.body}` body has no hip/knee joint.", ""]
-    pairs = [("compliant walker", data.best_compliant(run.walkers), run)]
-    active_src = active_run if active_run is not None else run
-    pairs.append(("active-only walker", data.best_active(active_src.walkers), active_src))
-    trajs, used, notes = [], [], []
-    for label, w, src in pairs:
-        if w is None:
-            hint = "" if active_run is not None else " (give an `exp1b_active_only` run with `--active-db`)"
-            notes.append(f"- {label}: none in this run{hint}.")
-            continue
-        name = f"{label} (seed {w.seed}, {w.actuated_type} actuated, fitness {w.fitness:.2f} m)"
-        trajs.append(record_trajectory(w.spec, src.config, name))
-        used.append(w)
-        notes.append(f"- {label}: seed {w.seed} of `{src.info['config_name']}` ({src.config.duration_s:g} s "
-                     f"episodes), {w.status}, fitness {w.fitness:.2f} m.")  # fmt: skip
-    if not trajs:
-        return head + notes + [""]
-    figs.fig6_angles(trajs, out / "fig6_angles.png")
-    figs.fig7_spectra(trajs, out / "fig7_spectra.png")
-    rows = []
-    for t, w in zip(trajs, used, strict=True):
-        controllers = w.spec.controllers
-        for joint, x in t.angles_rad.items():
-            f, a = spectrum(t.t_s, np.degrees(x))
-            at2 = md.fmt(amplitude_at(f, a, paper.FIG7_KNEE_PEAK_HZ))
-            osc = None if not t.cycle_s else 1.0 / t.cycle_s
-            swing = md.fmt(settled_swing(t.t_s, np.degrees(x)))
-            kind = "oscillator" if isinstance(controllers.get(joint), Oscillator) else "compliant"
-            rows.append([t.label.split(" (")[0], joint, kind, swing, md.fmt(dominant_frequency_hz(t.t_s, x)),
-                         md.fmt(osc), at2])  # fmt: skip
-    head6 = [
-        "walker",
-        "joint",
-        "joint is",
-        "swing after 1 s (deg, half peak-to-peak)",
-        "dominant frequency (Hz)",
-        "oscillator frequency 1/T (Hz)",
-        "DFT amplitude at 2 Hz (deg)",
-    ]
-    return head + notes + [
-        "", md.image("fig6_angles.png", "Fig. 6"), "", md.image("fig7_spectra.png", "Fig. 7"), "",
-        md.table(head6, rows), "",
-        "The paper (section 3.3) reads the compliant walker's knee as driven by the other joints' "
-        "oscillators (self-regulation) and its 2 Hz component as impact absorption (self-stabilization).", "",
-    ]  # fmt: skip
+def _random_classes(body: str) -> str:
+    """The classes of a random compliant joint (uniform loci), from the decoder: the baseline of Table 8."""
+    try:
+        shares = data.random_class_shares(body)
+    except ValueError:
+        return ""
+    parts = ", ".join(f"{100 * shares[c]:.1f} % {c}" for c in data.CLASSES)
+    return (f"Baseline: a compliant joint set with uniform random loci (a generation-0 genome's) is {parts} "
+            "(exact over the 201 x 201 elasticity/viscosity locus pairs, decoded by this family's genes).")  # fmt: skip
 
 
 def _table10(run: data.RunData, out: Path) -> list[str]:
@@ -198,7 +176,7 @@ def _table10(run: data.RunData, out: Path) -> list[str]:
         "efficiency = that energy / distance (= equation 3, in kJ/m). Exploits (faster than "
         f"{data.EXPLOIT_SPEED_M_S:g} m/s) are counted under their type but never taken as its best, and left out "
         "of Fig. 12.", "",
-        md.table10(t10, run.config.duration_s), "", md.image("fig12_energy_distance.png", "Fig. 12"), "",
+        md.table10(t10, run.config.duration_s), "", *ordering.type_ordering_lines(t10), md.image("fig12_energy_distance.png", "Fig. 12"), "",
         "One marker per seed's best walker (hollow: it fell or got stuck; its energy is up to then); grey stars: "
         "the paper's Table 10 best walkers. The paper places hip walkers around the centre, knee walkers around "
         "zero, ankle walkers at the left bottom and torso walkers at the bottom.", "",
@@ -321,11 +299,12 @@ def build_report(
         _fig4(run, out)
         + robust_fitness.section(run)
         + _tables678(run, opt.top)
-        + _figs67(run, active, out)
+        + figs67.section(run, active, out)
         + passive_swing.section(run)
+        + passive_swing.hip_section(run)
     )
     lines += damper_check.section(run)
-    lines += _table10(run, out) + _pictures(run, out, opt.render)
+    lines += _table10(run, out) + type_share.section(run, out) + _pictures(run, out, opt.render)
     if rep is not None:
         lines += _robustness(run, out, rep) + _convergence(run, out, rep, opt)
     lines += trials.section(db)
