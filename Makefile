@@ -79,6 +79,33 @@ replicate-exp2-mujoco: build
 
 replicate: replicate-exp2
 
+# Issue 24: the replications at the paper's per-seed budget in converged physics (MuJoCo; configs
+# replicate_*_converged.yaml and the torso-pinned exp2), local backend, 2 workers. Each resumes
+# from its last committed generation: stop it any time (Ctrl-C, or kill its process group) and run
+# the same target again. Hours each on 2 cores (the configs' headers give the estimates); run them
+# in the background with `nohup make replicate-converged > results/converged/run.log 2>&1 &`.
+# Reports go to docs/replication/<name>/ (the discussions there are written by hand).
+CONVERGED := results/converged
+CONVERGED_RUNS := exp2_converged exp2_torso_pinned exp1_converged exp1b_active_converged
+.PHONY: replicate-converged $(addprefix replicate-,$(CONVERGED_RUNS)) $(addprefix report-,$(CONVERGED_RUNS))
+
+define converged_run
+replicate-$(1): build
+	mkdir -p $(CONVERGED) && $(SETUP) && $(EVOLVE)/evolve --ros-args -p config:=configs/replicate_$(1).yaml \
+	  -p backend:=local -p workers:=2 -p db:=$(CONVERGED)/$(1).sqlite -p export_dir:=$(CONVERGED)/$(1)_best \
+	  $$(if $$(wildcard $(CONVERGED)/$(1).sqlite),-p resume:=true)
+endef
+$(foreach r,$(CONVERGED_RUNS),$(eval $(call converged_run,$(r))))
+
+replicate-converged: $(addprefix replicate-,$(CONVERGED_RUNS))
+
+report-exp2_converged report-exp2_torso_pinned: report-%: build
+	$(SETUP) && $(EVOLVE)/report --db $(CONVERGED)/$*.sqlite --out docs/replication/$* --workers 2
+
+report-exp1_converged: build
+	$(SETUP) && $(EVOLVE)/report --db $(CONVERGED)/exp1_converged.sqlite \
+	  --active-db $(CONVERGED)/exp1b_active_converged.sqlite --out docs/replication/exp1_converged --workers 2
+
 # The model-choice study (docs/replication/sensitivity.md): exp2 at reduced scale per setting in
 # configs/sensitivity/, local backend, resumable; then its tables.
 sensitivity: build
