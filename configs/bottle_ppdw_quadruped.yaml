@@ -17,6 +17,10 @@ physics:                         # the kit's converged physics, as configs/bottl
   friction: 0.6                  # cardboard sole on a wooden floor (assumed; measure: tan of the slip angle)
   contact_stiffness_n_m: 5000.0  # kit scale: the ~0.3 kg kit sinks ~0.5 mm into a cardboard sole on wood
   contact_damping_n_s_m: 50.0    # ~0.6 of critical damping 2 sqrt(K m) = 77 N s/m for the ~0.3 kg kit
+  pybullet_contact: every_link   # pybullet (engine: pybullet / the other-engine check) gives every link, not only
+  # the root, the friction and ground spring-damper above, as MuJoCo has them. Measured 2026-12-18
+  # (issue 22, docs/model.md): the committed kit gait walks 0.703 / 0.820 / 0.787 / 0.916 m in pybullet
+  # at dt, dt/2, dt/4, dt/10 (94-123 % of MuJoCo's 0.746 m); with root_link 0.347 / -0.049 / 0.550 / 0.518 m.
   # oscillator_torque_limit_nm / oscillator_speed_limit_rad_s: from the actuator below (stall, no-load)
 actuator:
   model: "TowerPro MG996R"

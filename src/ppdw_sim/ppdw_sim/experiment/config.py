@@ -35,6 +35,7 @@ PHYSICS_MODES = ("paper", "converged")
 PAPER_PHYSICS = {"timestep_s": 0.01, "contact_stiffness_n_m": 5000.0, "contact_damping_n_s_m": 3000.0}
 """The paper's section 2.1 numbers that physics.mode: paper stands for."""
 COMPLIANT_DAMPERS = ("brake", "probe")  # physics.compliant_damper (docs/model.md)
+PYBULLET_CONTACTS = ("root_link", "every_link")  # physics.pybullet_contact (docs/model.md)
 BODIES = (
     "biped",
     "biped_single_actuator",
@@ -75,6 +76,13 @@ class PhysicsConfig:
     # pybullet's compliant-joint damper (docs/model.md): brake (the force cap from the previous
     # step's load) or probe (a probe step per step measures the free velocity); MuJoCo ignores it.
     compliant_damper: str = "brake"
+    # pybullet's ground contact (docs/model.md, Converged physics); MuJoCo ignores it. "root_link"
+    # (the default, every committed result): pybullet's changeDynamics drops a link's call that also
+    # sets the base-only damping, so only the root link gets friction, contact stiffness and damping;
+    # every other link keeps URDF defaults (friction 0.5, no spring): its contacts have friction
+    # 0.5 x friction, stiffness K, damping C. "every_link": every link gets them and the ground gets
+    # friction 1.0, so each contact has friction `friction`, stiffness K/2, damping 2C, as MuJoCo's.
+    pybullet_contact: str = "root_link"
 
 
 @dataclass(frozen=True)
@@ -133,9 +141,10 @@ class ExperimentConfig:
     def to_dict(self) -> dict[str, Any]:
         """JSON/YAML-safe dict holding the whole config (round-trips through config_from_dict).
 
-        ``ga.fitness: nominal``, ``physics.compliant_damper: brake`` and an absent ``perturbations``
-        are left out, so a config without them has the dict (and stored run config) it had before
-        robust fitness and the probe damper existed."""
+        ``ga.fitness: nominal``, ``physics.compliant_damper: brake``, ``physics.pybullet_contact:
+        root_link`` and an absent ``perturbations`` are left out, so a config without them has the
+        dict (and stored run config) it had before robust fitness, the probe damper and the contact
+        key existed."""
         d = dataclasses.asdict(dataclasses.replace(self, perturbations=None))
         del d["perturbations"]
         if self.perturbations is not None:
@@ -150,6 +159,8 @@ class ExperimentConfig:
             del d["physics"]["mode"]
         if d["physics"]["compliant_damper"] == "brake":
             del d["physics"]["compliant_damper"]
+        if d["physics"]["pybullet_contact"] == "root_link":
+            del d["physics"]["pybullet_contact"]
         return d
 
     def pinned_loci(self) -> dict[int, float]:
@@ -243,6 +254,10 @@ def _check_ranges(c: ExperimentConfig) -> None:
     need(
         p.compliant_damper in COMPLIANT_DAMPERS,
         f"physics.compliant_damper: {p.compliant_damper!r} is not one of {list(COMPLIANT_DAMPERS)}",
+    )
+    need(
+        p.pybullet_contact in PYBULLET_CONTACTS,
+        f"physics.pybullet_contact: {p.pybullet_contact!r} is not one of {list(PYBULLET_CONTACTS)}",
     )
     need(abs(p.slope_rad) < 0.5, f"physics.slope_rad: {p.slope_rad} must be within +-0.5")
     t = c.termination

@@ -4,8 +4,10 @@ Every episode starts from an empty world (resetSimulation, then every engine par
 so an evaluation is independent of what ran before: bit-identical results in any process and any
 order. DIRECT clients are reused from a small per-process pool: connecting, and building the
 first ground plane in a new client, cost ~25 ms each (as much as 100 steps of a walker). Ground contact is a spring-damper
-(contactStiffness / contactDamping on plane and walker links), friction 1.0, gravity 9.8, and
-time step 0.01 s, as configured.
+(contactStiffness / contactDamping on the plane and the walker), friction 1.0, gravity 9.8, and
+time step 0.01 s, as configured. physics.pybullet_contact says which walker links get them:
+the root link only (the default: pybullet drops the other links' changeDynamics call, see
+set_every_link_contact) or every link (the converged kit configs).
 """
 
 from __future__ import annotations
@@ -45,6 +47,26 @@ def configure_engine(client: int, timestep_s: float, solver_iterations: int, gra
         deterministicOverlappingPairs=1,
         physicsClientId=client,
     )
+
+
+def set_every_link_contact(client: int, body: int, plane: int, num_joints: int, physics: PhysicsConfig) -> None:
+    """physics.pybullet_contact: every_link. pybullet's changeDynamics silently drops a call on a link
+    (index >= 0) that also sets linearDamping / angularDamping / maxJointVelocity (base-level
+    settings), so World's own call reaches the root link only. This sets friction and the contact
+    spring-damper on every link in a call of its own, and ground friction 1.0: Bullet multiplies the
+    two frictions (btManifoldResult::calculateCombinedFriction), so each contact has `friction`
+    (MuJoCo's, which takes the larger geom friction), springs K in series (K/2) and dampers C in
+    parallel (2 C), as engines/mujoco/world.py models it."""
+    for link in range(-1, num_joints):
+        pb.changeDynamics(
+            body,
+            link,
+            lateralFriction=physics.friction,
+            contactStiffness=physics.contact_stiffness_n_m,
+            contactDamping=physics.contact_damping_n_s_m,
+            physicsClientId=client,
+        )
+    pb.changeDynamics(plane, -1, lateralFriction=1.0, physicsClientId=client)
 
 
 def load_urdf_text(client: int, urdf: str, **load_options) -> int:
@@ -155,6 +177,8 @@ class World:
             contactDamping=ph.contact_damping_n_s_m,
             physicsClientId=c,
         )
+        if ph.pybullet_contact == "every_link":
+            set_every_link_contact(c, self.body, self.plane, n, ph)
         movable = list(self.joint_index.values())
         # Free every revolute joint of pybullet's default velocity motor; controllers take over.
         pb.setJointMotorControlArray(
