@@ -63,7 +63,7 @@ ga:
 perturbations:  # the real floor, build and servo (docs/running.md); redrawn every generation
   conditions: 2
   timestep_scale: [0.5, 1.0]  # each at a step between dt/2 and dt: no gait of one time step only
-  # (no engine: other here: pybullet does not converge for the kit, docs/model.md, Converged physics)
+  # (no engine: other here: chosen while pybullet lacked the kit's link contacts, before pybullet_contact above)
   friction_scale: [0.7, 1.3]  # smooth floor to rubber on carpet, of the modelled 1.0
   contact_stiffness_scale: [0.5, 2.0]  # soft to hard floor
   contact_damping_scale: [0.5, 2.0]

@@ -49,7 +49,9 @@ def configure_engine(client: int, timestep_s: float, solver_iterations: int, gra
     )
 
 
-def set_every_link_contact(client: int, body: int, plane: int, num_joints: int, physics: PhysicsConfig) -> None:
+def set_every_link_contact(
+    client: int, body: int, plane: int, num_joints: int, physics: PhysicsConfig
+) -> None:
     """physics.pybullet_contact: every_link. pybullet's changeDynamics silently drops a call on a link
     (index >= 0) that also sets linearDamping / angularDamping / maxJointVelocity (base-level
     settings), so World's own call reaches the root link only. This sets friction and the contact
