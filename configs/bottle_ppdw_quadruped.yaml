@@ -19,8 +19,8 @@ physics:                         # the kit's converged physics, as configs/bottl
   contact_damping_n_s_m: 50.0    # ~0.6 of critical damping 2 sqrt(K m) = 77 N s/m for the ~0.3 kg kit
   pybullet_contact: every_link   # pybullet (engine: pybullet / the other-engine check) gives every link, not only
   # the root, the friction and ground spring-damper above, as MuJoCo has them. Measured 2026-12-18
-  # (issue 22, docs/model.md): the committed kit gait walks 0.703 / 0.820 / 0.787 / 0.916 m in pybullet
-  # at dt, dt/2, dt/4, dt/10 (94-123 % of MuJoCo's 0.746 m); with root_link 0.347 / -0.049 / 0.550 / 0.518 m.
+  # (issue 22, docs/model.md): 3 random walkers of this body keep 121 / 113 / 62 % of their MuJoCo
+  # distance in pybullet at dt, varying 2-16 % over dt..dt/4 (root_link: 96 / 63 / 0.4 %).
   # oscillator_torque_limit_nm / oscillator_speed_limit_rad_s: from the actuator below (stall, no-load)
 actuator:
   model: "TowerPro MG996R"
