@@ -21,7 +21,7 @@ termination:
   stuck_window_s: 1.0
 ga:
   seeds: 6
-  generations: 16
+  generations: 12
   population: 30
   crossover_rate: 0.1
   mutation_rate: 0.1

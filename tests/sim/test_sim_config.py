@@ -195,3 +195,40 @@ def test_top_level_error_messages_start_with_the_key():
         config_from_dict({**BASE, "bogus": 1})
     assert not str(err.value).startswith(":"), str(err.value)
     assert "bogus" in str(err.value)
+
+
+CONVERGED_REPLICATIONS = {  # converged config: (its paper-mode counterpart, seeds, generations, population)
+    "replicate_exp2_converged": ("replicate_exp2", 30, 100, 100),  # issue 24: the paper's per-seed budget
+    "replicate_exp1_converged": ("replicate_exp1", 30, 100, 50),
+    "replicate_exp1b_active_converged": ("replicate_exp1b_active", 30, 100, 50),
+}
+
+
+@pytest.mark.parametrize("name", sorted(CONVERGED_REPLICATIONS))
+def test_converged_replications_change_only_the_physics_and_the_budget(name):
+    """The converged replications (docs/model.md, Converged physics): the paper-mode replication's
+    body, episode, terminations and rates, in MuJoCo at a finer step, with robust fitness over a
+    finer step and the other engine every generation (the integrator axes)."""
+    paper_name, seeds, generations, population = CONVERGED_REPLICATIONS[name]
+    c = load_config(REPO / "configs" / f"{name}.yaml")
+    paper = load_config(REPO / "configs" / f"{paper_name}.yaml")
+    assert c.physics.mode == "converged" and paper.physics.mode == "paper"
+    assert c.physics.engine == "mujoco"
+    assert c.physics.timestep_s < PAPER_PHYSICS["timestep_s"]
+    assert (c.body, c.duration_s, c.total_mass_kg, c.termination) == (
+        paper.body,
+        paper.duration_s,
+        paper.total_mass_kg,
+        paper.termination,
+    )
+    assert (c.physics.gravity_m_s2, c.physics.friction, c.physics.contact_stiffness_n_m) == (
+        paper.physics.gravity_m_s2,
+        paper.physics.friction,
+        paper.physics.contact_stiffness_n_m,
+    )
+    assert (c.ga.seeds, c.ga.generations, c.ga.population) == (seeds, generations, population)
+    assert (c.ga.crossover_rate, c.ga.mutation_rate) == (paper.ga.crossover_rate, paper.ga.mutation_rate)
+    assert c.ga.fitness == "worst_case"
+    p = c.perturbations
+    assert p is not None and p.ranges["timestep_scale"][0] == 0.5 and p.ranges["timestep_scale"][1] == 1.0
+    assert "other" in p.engines and p.conditions >= len(p.engines)  # some condition runs in pybullet

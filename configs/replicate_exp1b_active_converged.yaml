@@ -1,0 +1,41 @@
+# Section 3.3's comparison walker for configs/replicate_exp1_converged.yaml: every joint set an
+# oscillator (the "actively controlled walker", body biped_active; Figs. 6-7's "active" walker,
+# `report --active-db`), otherwise exactly configs/replicate_exp1b_active.yaml (10 s episodes, same
+# terminations and rates), in the converged exp1's physics and robust fitness, so Figs. 6-7 compare
+# two walkers of one physics (docs/model.md, "Converged physics").
+#
+# Scale: 30 seeds x 100 generations x 50 genomes = 150,000 genomes, exp1's converged budget (issue
+# 24: "the active-only walker ... at a matching budget"), each 3 episodes (nominal + 2 conditions:
+# 1 MuJoCo, 1 pybullet).
+# STUDY_LINE
+# WALL_LINE
+name: replicate_exp1b_active_converged
+description: "Replication of exp1's active-only walker (section 3.3) in converged physics: 30 seeds x 100 generations x 50 genomes, 10 s"
+body: biped_active
+duration_s: 10.0
+total_mass_kg: 20.0
+physics:
+  mode: converged                # per-family numbers, each with its source (docs/model.md, Converged physics)
+  engine: mujoco                 # exp1's converged engine: Figs. 6-7 compare walkers of one physics
+  timestep_s: 0.005              # as exp1's and exp2's converged configs (the study: docs/model.md)
+  gravity_m_s2: 9.8              # paper section 2.1
+  friction: 1.0                  # paper section 2.1
+  contact_stiffness_n_m: 5000.0  # paper section 2.1 (its 20 kg ground): a flat box settles m g / (2 K) = 2.0 cm
+  contact_damping_n_s_m: 450.0   # 0.71 of critical 2 sqrt(K m) = 632 N s/m for 20 kg (the kit's 0.7); the paper's 3000 is 4.7x
+  oscillator_torque_limit_nm: 100.0  # as configs/replicate_exp1b_active.yaml (docs/model.md)
+termination:
+  fall_height_ratio: 0.1  # "drops 90% below the initial height" (docs/replication/sensitivity.md)
+  crawl_contact: true  # ... and no crawling: a trunk link touching the ground ends the episode
+  stuck_distance_m: 0.005
+  stuck_window_s: 1.0
+ga:
+  seeds: 30         # issue 24: exp1's converged budget, 150,000 genomes (30 x 100 x 50)
+  generations: 100
+  population: 50
+  crossover_rate: 0.1
+  mutation_rate: 0.1
+  fitness: worst_case  # as exp1's converged config (the study: docs/model.md)
+perturbations:  # robust fitness that sees the integrator only (no floor, build or servo ranges)
+  conditions: 2                # 3 episodes per genome
+  timestep_scale: [0.5, 1.0]   # each condition at a step between dt/2 and dt (drawn per generation)
+  engine: [same, other]        # condition 0 in MuJoCo, condition 1 in pybullet
