@@ -86,13 +86,14 @@ replicate: replicate-exp2
 # in the background with `nohup make replicate-converged > results/converged/run.log 2>&1 &`.
 # Reports go to docs/replication/<name>/ (the discussions there are written by hand).
 CONVERGED := results/converged
+CONVERGED_WORKERS ?= 2
 CONVERGED_RUNS := exp2_converged exp2_torso_pinned exp1_converged exp1b_active_converged
 .PHONY: replicate-converged $(addprefix replicate-,$(CONVERGED_RUNS)) $(addprefix report-,$(CONVERGED_RUNS))
 
 define converged_run
 replicate-$(1): build
 	mkdir -p $(CONVERGED) && $(SETUP) && $(EVOLVE)/evolve --ros-args -p config:=configs/replicate_$(1).yaml \
-	  -p backend:=local -p workers:=2 -p db:=$(CONVERGED)/$(1).sqlite -p export_dir:=$(CONVERGED)/$(1)_best \
+	  -p backend:=local -p workers:=$(CONVERGED_WORKERS) -p db:=$(CONVERGED)/$(1).sqlite -p export_dir:=$(CONVERGED)/$(1)_best \
 	  $$(if $$(wildcard $(CONVERGED)/$(1).sqlite),-p resume:=true)
 endef
 $(foreach r,$(CONVERGED_RUNS),$(eval $(call converged_run,$(r))))
