@@ -56,6 +56,10 @@ def test_existing_configs_keep_their_dict(path):
         assert set(d) == OLD_KEYS | kit | {"perturbations"}
         assert set(d["ga"]) == OLD_GA_KEYS | {"fitness"} and c.ga.fitness == "worst_case"
         assert set(c.perturbations.ranges) == {"timestep_scale"}  # the integrator axes only
+    elif path.name.endswith("_torso_pinned.yaml"):  # exp2 converged with the selector pinned
+        assert set(d) == OLD_KEYS | kit | {"perturbations"}
+        assert set(d["ga"]) == OLD_GA_KEYS | {"fitness", "actuated_type"} and c.ga.fitness == "worst_case"
+        assert set(c.perturbations.ranges) == {"timestep_scale"}
     else:
         assert set(d) == OLD_KEYS | kit and set(d["ga"]) == OLD_GA_KEYS and c.perturbations is None
     assert config_from_dict(d) == c

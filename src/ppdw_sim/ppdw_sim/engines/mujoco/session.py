@@ -84,7 +84,8 @@ class MujocoSession:
         block) or the position servo's plan, inlined in the chunk loop where it can be."""
         plan, world = self.plan, self.world
         limits = plan.servo_limits
-        self.servo_plan = None
+        self.servo_plan = None  # the position servo's plan (steps x servos): kv v* + kp q* / h (rad/s)
+        self.inline = False  # _run_chunk's Python loop inlines the plan (as Python floats)
         self.c_chunk: c_loop.ChunkRunner | None = None  # the chunk loop in C (c_loop.py) where it applies
         if limits is not None and world.actuated:
             servo = ServoJoints(limits, [world.start_inertias[j.name] for j in world.actuated], plan.dt_s)
@@ -108,11 +109,12 @@ class MujocoSession:
         if plan.latency_steps > 0:  # held first target: kp q*(0) / h, zero target velocity
             servo_plan[: plan.latency_steps] = np.array(plan.hold_rad) * world.servo_kp_h
         self.command = (lambda k: world.set_servo(servo_plan[k - 1])) if world.actuated else (lambda k: None)
+        self.servo_plan = servo_plan
         lib = c_loop.library() if world.servo_kv == 1.0 and not self.stepwise else None
         if lib is not None:
             self.c_chunk = c_loop.ChunkRunner(lib, self, servo_plan)
         elif world.servo_kv == 1.0 and len(world.actuated) <= 4:
-            self.servo_plan = servo_plan  # inlined in _run_chunk, as Python floats
+            self.inline = True
             self.plan0 = servo_plan[:, 0].tolist() if len(world.actuated) == 1 else []
             self.plan_rows = servo_plan.tolist() if len(world.actuated) != 1 else []
 
@@ -184,8 +186,7 @@ class MujocoSession:
         # World.set_servo / servo_torques inlined with scalar indices (the same float operations);
         # one oscillator (the single-actuator bodies) without the inner loop
         rotors, angles = world.rotor_vadr.tolist(), world.servo_qadr.tolist()
-        servo_plan = self.servo_plan
-        inline = servo_plan is not None
+        inline = self.inline
         one = inline and len(rotors) == 1
         r0, a0 = (rotors[0], angles[0]) if one else (-1, -1)
         servos = list(enumerate(zip(rotors, angles, strict=True)))
