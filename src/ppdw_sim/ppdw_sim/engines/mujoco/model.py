@@ -15,6 +15,7 @@ leaves it as a fresh MjData is.
 from __future__ import annotations
 
 import math
+import os
 
 import mujoco
 import numpy as np
@@ -23,9 +24,12 @@ from ppdw_sim.description.body import WalkerSpec
 from ppdw_sim.description.control import Oscillator
 from ppdw_sim.description.placement import LinkPlacement, hinge_stiffness, link_placement, quaternion_wxyz
 from ppdw_sim.engines.mujoco.mjcf import GROUND, SERVO, to_mjcf
+from ppdw_sim.engines.mujoco.patch import CompiledTemplate, patched_model
 from ppdw_sim.experiment.config import PhysicsConfig
 
 _TEMPLATES: dict[tuple, _Template] = {}
+_COMPILED: dict[tuple, CompiledTemplate] = {}  # per structure: its first compiled model (patch.py)
+PATCH = os.environ.get("PPDW_MUJOCO_PATCH", "1") != "0"  # later walkers of a structure without a compile
 _MAX_TEMPLATES = 64  # structures kept per process (a family has a few)
 _IDLE_DATA: dict[tuple, mujoco.MjData] = {}  # one idle MjData per structure (released by a closed world)
 
@@ -126,11 +130,22 @@ def build_model(spec: WalkerSpec, physics: PhysicsConfig) -> tuple[mujoco.MjMode
     """The compiled MuJoCo model of the walker on the configured ground, and its structure key
     (for acquire_data / release_data; see module doc)."""
     key = _structure(spec)
+    compiled = _COMPILED.get(key) if PATCH else None
+    if compiled is not None:
+        model = patched_model(compiled, spec, physics)
+        if model is not None:
+            return model, key
     template = _TEMPLATES.get(key)
     if template is None:
         template = _Template(mujoco.MjSpec.from_string(to_mjcf(spec, physics)), spec)
         if len(_TEMPLATES) >= _MAX_TEMPLATES:
             _TEMPLATES.pop(next(iter(_TEMPLATES)))
+            _COMPILED.pop(next(iter(_COMPILED)), None)
         _TEMPLATES[key] = template
     _set_numbers(template, spec, physics)
-    return template.mj.compile(), key
+    model = template.mj.compile()
+    if PATCH and key not in _COMPILED:
+        links = [(i, parent) for i, parent, _, _, _ in template.links]
+        tendons = [SERVO + j.name for j in spec.movable_joints if isinstance(j.controller, Oscillator)]
+        _COMPILED[key] = CompiledTemplate(model, spec, links, tendons)
+    return model, key
