@@ -7,8 +7,12 @@
 #
 # Scale: 30 seeds x 100 generations x 50 genomes = 150,000 genomes (issue 24; the paper: 30 x 200
 # x 200 = 1,200,000), each 3 episodes (nominal + 2 conditions: 1 MuJoCo, 1 pybullet).
-# STUDY_LINE
-# WALL_LINE
+# Study (6 seeds x 12 generations x 30 genomes, these settings; docs/model.md): 4 of 6 best walkers
+# keep 70-143 % at dt/2, 3 of 6 in pybullet, 2 of 6 converged (4 conditions instead of 2: 3, 2, 2).
+# Wall time on 2 cores (local backend, 2 workers, the shared machine at load ~3): the study's
+# measured 158 ms per genome (whole run) to 261 ms (its last quarter) give 6.6-10.9 h;
+# full-length episodes every time (CPU: MuJoCo 70 ms at dt, 97 ms at the mean of dt x [0.5, 1],
+# pybullet 445 ms: 612 ms per genome / 2 cores) give 12.8 h. Resumable.
 name: replicate_exp1_converged
 description: "Replication of exp1 (free joint types) in converged physics: 30 seeds x 100 generations x 50 genomes, 10 s"
 body: biped

@@ -6,8 +6,8 @@
 #
 # Scale: 30 seeds x 100 generations x 100 genomes = 300,000 genomes (the paper's per-seed budget,
 # 30 % of its 100 seeds), each 3 episodes (nominal + 2 conditions: 1 MuJoCo, 1 pybullet).
-# Study (6 seeds x 16 generations x 30 genomes, these settings): 6 of 6 best walkers keep 70-143 %
-# at dt/2, 4 of 6 in pybullet, 4 of 6 converged (seeds 6-11 of the same config: see docs/model.md).
+# Study (two runs of 6 seeds x 16 generations x 30 genomes, these settings, seeds 0-11;
+# docs/model.md): 12 of 12 best walkers keep 70-143 % at dt/2, 6 of 12 in pybullet, 6 of 12 converged.
 # Wall time on 2 cores (local backend, 2 workers, the shared machine at load ~3): the study's
 # measured 136 ms per genome (whole run) to 256 ms (its last quarter, as walkers complete more
 # episodes) give 11-21 h; full-length episodes every time (CPU: MuJoCo 52 ms at dt, 72 ms at the
@@ -20,11 +20,11 @@ total_mass_kg: 20.0
 physics:
   mode: converged                # per-family numbers, each with its source (docs/model.md, Converged physics)
   engine: mujoco                 # the default for compliant joints: its dampers deliver c v exactly (docs/model.md)
-  timestep_s: 0.005              # study: with the integrator axes 6 of 6 keep 70-143 % at dt/2; dt 0.01 alone: 2 of 6 (issue 22)
+  timestep_s: 0.005              # study: with the axes below 12 of 12 keep 70-143 % at dt/2; a finer step alone: 2 of 6 (issue 22)
   gravity_m_s2: 9.8              # paper section 2.1
   friction: 1.0                  # paper section 2.1
   contact_stiffness_n_m: 5000.0  # paper section 2.1 (its 20 kg ground): a flat box settles m g / (2 K) = 2.0 cm
-  contact_damping_n_s_m: 450.0   # 0.71 of critical 2 sqrt(K m) = 632 N s/m for 20 kg (the kit's 0.7); the paper's 3000 is 4.7x
+  contact_damping_n_s_m: 450.0   # 0.71 of critical 2 sqrt(K m) = 632 N s/m for 20 kg (the kit's 0.7); the paper's 3000 is 4.7x (study: 1 of 6 at dt/2)
   oscillator_torque_limit_nm: 100.0  # as configs/replicate_exp2.yaml (docs/model.md)
 termination:
   fall_height_ratio: 0.1  # "drops 90% below the initial height" (docs/replication/sensitivity.md)
@@ -37,7 +37,7 @@ ga:
   population: 100
   crossover_rate: 0.1
   mutation_rate: 0.1
-  fitness: worst_case  # study: worst case 4 of 6 converged, the mean 2 of 6 (docs/model.md)
+  fitness: worst_case  # study (seeds 0-5): worst case 4 of 6 converged, the mean 2 of 6
 perturbations:  # robust fitness that sees the integrator only (no floor, build or servo ranges)
   conditions: 2                # 3 episodes per genome
   timestep_scale: [0.5, 1.0]   # each condition at a step between dt/2 and dt (drawn per generation)
