@@ -9,10 +9,11 @@
 # x 200 = 1,200,000), each 3 episodes (nominal + 2 conditions: 1 MuJoCo, 1 pybullet).
 # Study (6 seeds x 12 generations x 30 genomes, these settings; docs/model.md): 4 of 6 best walkers
 # keep 70-143 % at dt/2, 3 of 6 in pybullet, 2 of 6 converged (4 conditions instead of 2: 3, 2, 2).
-# Wall time on 2 cores (local backend, 2 workers, the shared machine at load ~3): the study's
+# Wall time on 2 cores (local backend, 2 workers, the shared machine at load ~3-4): the study's
 # measured 158 ms per genome (whole run) to 261 ms (its last quarter) give 6.6-10.9 h;
-# full-length episodes every time (CPU: MuJoCo 70 ms at dt, 97 ms at the mean of dt x [0.5, 1],
-# pybullet 445 ms: 612 ms per genome / 2 cores) give 12.8 h. Resumable.
+# full-length episodes every time (CPU, bench/bench_converged_cost.py: MuJoCo 68 ms at dt, 94 ms at
+# dt x [0.5, 1] on average, pybullet 395 ms: 557 ms per genome, 3.6x the paper mode's 153 ms
+# pybullet episode) on 2 free cores give 11.6 h. Resumable.
 name: replicate_exp1_converged
 description: "Replication of exp1 (free joint types) in converged physics: 30 seeds x 100 generations x 50 genomes, 10 s"
 body: biped

@@ -10,10 +10,11 @@
 # Study (6 seeds x 12 generations x 30 genomes, these settings; docs/model.md): 3 of 6 best walkers
 # keep 70-143 % at dt/2, 3 of 6 in pybullet, 2 of 6 converged (4 conditions: 5, 3, 3 of 6; kept at
 # 2 so that exp1b's fitness is exp1's, for which 4 did not help).
-# Wall time on 2 cores (local backend, 2 workers, the shared machine at load ~3): the study's
+# Wall time on 2 cores (local backend, 2 workers, the shared machine at load ~3-4): the study's
 # measured 162 ms per genome (whole run) to 261 ms (its last quarter) give 6.8-10.9 h;
-# full-length episodes every time (CPU: MuJoCo 84 ms at dt, 116 ms at the mean of dt x [0.5, 1],
-# pybullet 359 ms: 559 ms per genome / 2 cores) give 11.6 h. Resumable.
+# full-length episodes every time (CPU, bench/bench_converged_cost.py: MuJoCo 90 ms at dt, 125 ms at
+# dt x [0.5, 1] on average, pybullet 335 ms: 550 ms per genome, 4.0x the paper mode's 136 ms
+# pybullet episode) on 2 free cores give 11.5 h. Resumable.
 name: replicate_exp1b_active_converged
 description: "Replication of exp1's active-only walker (section 3.3) in converged physics: 30 seeds x 100 generations x 50 genomes, 10 s"
 body: biped_active

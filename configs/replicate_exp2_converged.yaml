@@ -8,10 +8,11 @@
 # 30 % of its 100 seeds), each 3 episodes (nominal + 2 conditions: 1 MuJoCo, 1 pybullet).
 # Study (two runs of 6 seeds x 16 generations x 30 genomes, these settings, seeds 0-11;
 # docs/model.md): 12 of 12 best walkers keep 70-143 % at dt/2, 6 of 12 in pybullet, 6 of 12 converged.
-# Wall time on 2 cores (local backend, 2 workers, the shared machine at load ~3): the study's
+# Wall time on 2 cores (local backend, 2 workers, the shared machine at load ~3-4): the study's
 # measured 136 ms per genome (whole run) to 256 ms (its last quarter, as walkers complete more
-# episodes) give 11-21 h; full-length episodes every time (CPU: MuJoCo 52 ms at dt, 72 ms at the
-# mean of dt x [0.5, 1], pybullet 218 ms: 342 ms per genome / 2 cores) give 14 h. Resumable.
+# episodes) give 11-21 h; full-length episodes every time (CPU, bench/bench_converged_cost.py: MuJoCo
+# 38 ms at dt, 53 ms at dt x [0.5, 1] on average (x 2 ln 2), pybullet 220 ms: 311 ms per genome, 3.7x
+# the paper mode's 85 ms pybullet episode) on 2 free cores give 13 h. Resumable.
 name: replicate_exp2_converged
 description: "Replication of exp2 (single actuator) in converged physics: 30 seeds x 100 generations x 100 genomes, 6 s"
 body: biped_single_actuator
@@ -41,4 +42,4 @@ ga:
 perturbations:  # robust fitness that sees the integrator only (no floor, build or servo ranges)
   conditions: 2                # 3 episodes per genome
   timestep_scale: [0.5, 1.0]   # each condition at a step between dt/2 and dt (drawn per generation)
-  engine: [same, other]        # condition 0 in MuJoCo, condition 1 in pybullet (without it: 0 of 6 transfer)
+  engine: [same, other]        # condition 0 in MuJoCo, condition 1 in pybullet (study, seeds 0-5: without it 1 of 6 transfer, with it 4 of 6)

@@ -1,5 +1,5 @@
 # Converged-physics study (issue 22, docs/model.md "Converged physics"): candidate e1_dt005_c450_tse_worst.
-# exp1 in MuJoCo: dt 0.005 s, ground 5000 N/m / 450.0 N s/m, fitness worst_case. Study size via evolve overrides.
+# exp1 in MuJoCo: dt 0.005 s, ground 5000 N/m / 450.0 N s/m, fitness worst_case. The study size is its ga block.
 name: study_e1_dt005_c450_tse_worst
 description: "converged study candidate e1_dt005_c450_tse_worst: exp1, MuJoCo dt 0.005, ground C 450.0, fitness worst_case"
 body: biped

@@ -1,5 +1,5 @@
 # Converged-physics study (issue 22, docs/model.md "Converged physics"): candidate e2_dt005_c450_ts.
-# exp2 in MuJoCo: dt 0.005 s, ground 5000 N/m / 450.0 N s/m, fitness mean. Study size via evolve overrides.
+# exp2 in MuJoCo: dt 0.005 s, ground 5000 N/m / 450.0 N s/m, fitness mean. Run as the pilot: seeds 4, generations 15, population 24.
 name: study_e2_dt005_c450_ts
 description: "converged study candidate e2_dt005_c450_ts: exp2, MuJoCo dt 0.005, ground C 450.0, fitness mean"
 body: biped_single_actuator

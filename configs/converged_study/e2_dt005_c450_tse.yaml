@@ -1,5 +1,5 @@
 # Converged-physics study (issue 22, docs/model.md "Converged physics"): candidate e2_dt005_c450_tse.
-# exp2 in MuJoCo: dt 0.005 s, ground 5000 N/m / 450.0 N s/m, fitness mean. Study size via evolve overrides.
+# exp2 in MuJoCo: dt 0.005 s, ground 5000 N/m / 450.0 N s/m, fitness mean. The study size is its ga block.
 name: study_e2_dt005_c450_tse
 description: "converged study candidate e2_dt005_c450_tse: exp2, MuJoCo dt 0.005, ground C 450.0, fitness mean"
 body: biped_single_actuator

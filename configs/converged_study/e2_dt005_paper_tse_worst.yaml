@@ -1,5 +1,5 @@
 # Converged-physics study (issue 22, docs/model.md "Converged physics"): candidate e2_dt005_paper_tse_worst.
-# exp2 in MuJoCo: dt 0.005 s, ground 5000 N/m / 3000.0 N s/m, fitness worst_case. Study size via evolve overrides.
+# exp2 in MuJoCo: dt 0.005 s, ground 5000 N/m / 3000.0 N s/m, fitness worst_case. The study size is its ga block.
 name: study_e2_dt005_paper_tse_worst
 description: "converged study candidate e2_dt005_paper_tse_worst: exp2, MuJoCo dt 0.005, ground C 3000.0, fitness worst_case"
 body: biped_single_actuator
