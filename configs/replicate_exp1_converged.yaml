@@ -28,6 +28,8 @@ physics:
   contact_stiffness_n_m: 5000.0  # paper section 2.1 (its 20 kg ground): a flat box settles m g / (2 K) = 2.0 cm
   contact_damping_n_s_m: 450.0   # 0.71 of critical 2 sqrt(K m) = 632 N s/m for 20 kg (the kit's 0.7); the paper's 3000 is 4.7x
   oscillator_torque_limit_nm: 100.0  # as configs/replicate_exp1.yaml (docs/model.md)
+  pybullet_contact: every_link   # the other-engine condition: every link gets the ground contact above, as in
+  # MuJoCo (pybullet's default gave only the root link it: docs/model.md). The study above ran before this was found.
 termination:
   fall_height_ratio: 0.1  # "drops 90% below the initial height" (docs/replication/sensitivity.md)
   crawl_contact: true  # ... and no crawling: a trunk link touching the ground ends the episode
