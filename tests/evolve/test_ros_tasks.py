@@ -56,3 +56,48 @@ def test_collected_and_cancelled_tasks_are_skipped_and_their_late_results_ignore
     assert t5 == 3 and book.pending(t5)
     book.record(A, {"fitness": 7.0})
     assert book.collect([t5]) == [{"fitness": 7.0}]
+
+
+def test_a_batch_takes_queued_tasks_of_one_condition_set_and_leaves_the_others_in_place():
+    book = TaskTable()
+    C = ((0.5, 0.6), "")
+    ids = [book.add(A), book.add(A_ROBUST), book.add(B), book.add(C), book.add(A_ROBUST)]
+    assert book.queued() == 5
+    batch = book.next_queued_batch(3)
+    assert [t for t, _ in batch] == [ids[0], ids[2], ids[3]]  # nominal ones, in order
+    assert {key[1] for _, key in batch} == {""}
+    assert book.queued() == 2
+    assert [t for t, _ in book.next_queued_batch(8)] == [ids[1], ids[4]]  # the robust ones kept their order
+    assert book.next_queued_batch(8) == [] and book.queued() == 0
+
+
+def test_a_batch_skips_collected_and_cancelled_tasks_and_requeues_whole():
+    book = TaskTable()
+    ids = [book.add(A), book.add(B), book.add(((0.7, 0.8), ""))]
+    book.drop([ids[1]])
+    batch = book.next_queued_batch(8)
+    assert [t for t, _ in batch] == [ids[0], ids[2]]
+    book.requeue([t for t, _ in batch])  # a busy node refused the request: all of it back, in order
+    assert [t for t, _ in book.next_queued_batch(1)] == [ids[0]]
+    assert [t for t, _ in book.next_queued_batch(1)] == [ids[2]]
+
+
+def test_request_sizes_shrink_when_the_queue_would_not_give_every_node_two_requests():
+    from ppdw_evolve.evaluation.ros import RosEvaluator
+    from ppdw_evolve.evaluation.sim_processes import SimWorker
+
+    ev = RosEvaluator.__new__(RosEvaluator)  # the dispatch arithmetic only: no graph
+    ev._book, ev.batch_genomes = TaskTable(), 8
+    ev._sims = {n: SimWorker(n, None, ready=True) for n in ("/a/sim", "/b/sim")}
+    for i in range(100):
+        ev._book.add(((float(i),), ""))
+    assert ev._request_size() == 8
+    for _ in range(94):
+        ev._book.next_queued()
+    assert ev._book.queued() == 6 and ev._request_size() == 1  # 6 left for 2 nodes: one at a time
+    ev._sims["/b/sim"].alive = False
+    assert ev._request_size() == 3
+    w = ev._sims["/a/sim"]
+    w.in_flight = [(1, A), (2, A)]
+    w.requests = [{1, 2}, {3}]  # task 3 answered: its request is done
+    assert RosEvaluator._open_requests(w) == 1 and w.requests == [{1, 2}]
