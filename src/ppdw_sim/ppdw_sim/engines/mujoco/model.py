@@ -145,7 +145,9 @@ def build_model(spec: WalkerSpec, physics: PhysicsConfig) -> tuple[mujoco.MjMode
     _set_numbers(template, spec, physics)
     model = template.mj.compile()
     if PATCH and key not in _COMPILED:
-        links = [(i, parent) for i, parent, _, _, _ in template.links]
+        links = [
+            (i, parent, None if hinge is None else hinge[0]) for i, parent, _, _, hinge in template.links
+        ]
         tendons = [SERVO + j.name for j in spec.movable_joints if isinstance(j.controller, Oscillator)]
         _COMPILED[key] = CompiledTemplate(model, spec, links, tendons)
     return model, key

@@ -48,11 +48,16 @@ def _unit(v) -> list[float]:
 class CompiledTemplate:
     """A structure's compiled model (a private copy) and the ids of what a walker's numbers go into.
 
-    ``links``: (link index, parent link index or -1, ...) in the order model._Template visits them
-    (parents first); ``tendons``: the servo tendons' names."""
+    ``links``: (link index, parent link index or -1, index of its movable joint in spec.joints or
+    None) in the order model._Template visits them (parents first); ``tendons``: the servo tendons'
+    names."""
 
     def __init__(
-        self, model: mujoco.MjModel, spec: WalkerSpec, links: list[tuple[int, int]], tendons: list[str]
+        self,
+        model: mujoco.MjModel,
+        spec: WalkerSpec,
+        links: list[tuple[int, int, int | None]],
+        tendons: list[str],
     ) -> None:
         self.model = copy.copy(model)
         self.scratch = mujoco.MjData(self.model)  # mj_setConst's workspace (never an episode's data)
@@ -64,13 +69,9 @@ class CompiledTemplate:
         self.ground = ident(obj.mjOBJ_GEOM, GROUND)
         self.tendons = [ident(obj.mjOBJ_TENDON, t) for t in tendons]
         self.links = []  # (link index, parent index, body id, geom id, (joint index, joint id) or None)
-        child_joint = {j.child: i for i, j in enumerate(spec.joints)}
-        for i, parent in links:
+        for i, parent, j in links:
             name = spec.links[i].name
-            j = child_joint.get(name) if parent >= 0 else None
-            hinge = None
-            if j is not None and spec.joints[j].controller is not None:
-                hinge = (j, ident(obj.mjOBJ_JOINT, spec.joints[j].name))
+            hinge = None if j is None else (j, ident(obj.mjOBJ_JOINT, spec.joints[j].name))
             self.links.append((i, parent, ident(obj.mjOBJ_BODY, name), ident(obj.mjOBJ_GEOM, name), hinge))
         self.root_body = ident(obj.mjOBJ_BODY, spec.root.name)
         free = next(j for j in range(self.model.njnt) if self.model.jnt_bodyid[j] == self.root_body)
