@@ -75,6 +75,16 @@ def reference(tmp_path_factory) -> dict:
     return content(db)
 
 
+def stop_paused_sim(proc: subprocess.Popen, wait_s: float) -> None:
+    """Resume a sim node the test may have paused with SIGSTOP, Ctrl-C it, and kill it if it lingers."""
+    proc.send_signal(signal.SIGCONT)
+    proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(wait_s)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+
+
 @pytest.mark.timeout(180)
 @pytest.mark.parametrize(
     "backend,workers", [("ros", 2), ("ros", 1), ("local", 2), ("dask", 2)], ids=lambda v: str(v)
@@ -229,12 +239,7 @@ def test_sim_node_killed_mid_run_loses_nothing(tmp_path, robust):
     finally:
         for s in sims:
             if s.poll() is None:
-                s.send_signal(signal.SIGCONT)
-                s.send_signal(signal.SIGINT)
-                try:
-                    s.wait(5)
-                except subprocess.TimeoutExpired:
-                    s.kill()
+                stop_paused_sim(s, 5)
 
 
 @pytest.mark.timeout(120)
@@ -376,12 +381,7 @@ def test_progress_and_best_topics(tmp_path):
         assert spin_until(executor, lambda: len(progress) >= len(every) and len(best) >= len(every), 30)
     finally:
         if sim is not None:
-            sim.send_signal(signal.SIGCONT)
-            sim.send_signal(signal.SIGINT)
-            try:
-                sim.wait(10)
-            except subprocess.TimeoutExpired:
-                sim.kill()
+            stop_paused_sim(sim, 10)
         if proc.poll() is None:
             proc.kill()
         executor.shutdown()

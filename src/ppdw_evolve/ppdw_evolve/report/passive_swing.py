@@ -74,9 +74,7 @@ def section(run: data.RunData) -> list[str]:
         "walking frequency (the paper's self-regulation); 2: once per foot impact (the paper's 2 Hz component "
         "with its ~1 s cycles, read as impact absorption)."
     )
-    if not rows:
-        return head + [intro, "", "None of this run's best walkers has a compliant knee.", ""]
-    return head + [intro, "", md.table(HEAD, rows), ""]
+    return _table_section(head, intro, HEAD, rows, "knee")
 
 
 HIP_JOINTS = {"upper_hip": "upper_hip", "lower_hip": "lower_hip_l"}
@@ -130,6 +128,13 @@ def hip_section(run: data.RunData) -> list[str]:
         "swing. 'sagittal share' = |y component| of the hip's unit axis (1: pure pitch, sagittal); "
         "'dominant x T' = 1: the hip swings at the walking frequency."
     )
+    return _table_section(head, intro, HIP_HEAD, rows, "hip")
+
+
+def _table_section(
+    head: list[str], intro: str, columns: list[str], rows: list[list[str]], joint: str
+) -> list[str]:
+    """A section's lines: its heading, the intro, then the table or the line saying no walker has one."""
     if not rows:
-        return head + [intro, "", "None of this run's best walkers has a compliant hip.", ""]
-    return head + [intro, "", md.table(HIP_HEAD, rows), ""]
+        return head + [intro, "", f"None of this run's best walkers has a compliant {joint}.", ""]
+    return head + [intro, "", md.table(columns, rows), ""]
