@@ -1,6 +1,7 @@
 """MuJoCo's speed, side by side in one run (issue 23): end to end through the installed ``evolve``
 executable (exp2 config, local backend), MuJoCo against pybullet in walker-seconds simulated per wall
-second; MuJoCo's episode cost per step against a bare ``mj_step`` loop on the same models; and
+second; MuJoCo's episode cost per step against the ``mj_step`` calls inside the same episodes (and, as
+before, against a bare ``mj_step`` loop from each walker's start pose); and
 MuJoCo's scaling from 1 to 2 workers.
 
     python bench/bench_mujoco_speed.py [--population 150] [--generations 4] [--config configs/exp2_single_actuator.yaml]
@@ -23,6 +24,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from unittest import mock
 
 import mujoco
 from ppdw_sim.description.families import decode_for
@@ -52,26 +54,66 @@ def evolve_rates(
     return [(sims[g][0] / walls[g], sims[g][0] / sims[g][1]) for g in sorted(walls)]
 
 
-def step_costs(config_path: str, db: Path, episodes: int) -> tuple[float, float]:
-    """(episode us per step, bare mj_step us per step) on the same walkers (the run's last generation,
-    which lives longest), each episode's steps timed against the same number of bare steps."""
-    config = load_config(REPO / config_path).with_overrides(engine="mujoco")
+def _genomes(db: Path, episodes: int) -> list[list[float]]:
+    """The loci of the run's last generation (which lives longest), at most ``episodes`` of them."""
     with sqlite3.connect(db) as con:
         last = con.execute("SELECT MAX(generation) FROM generation").fetchone()[0]
         rows = con.execute(
             "SELECT loci FROM individual WHERE seed = 0 AND generation = ? ORDER BY idx", (last,)
         )
-        genomes = [[float(x) for x in r[0].strip("[]").split(",")] for r in rows][:episodes]
-    dt = config.physics.timestep_s
+        return [[float(x) for x in r[0].strip("[]").split(",")] for r in rows][:episodes]
+
+
+def step_costs(config_path: str, db: Path, episodes: int) -> tuple[float, float, float, int]:
+    """MuJoCo's episodes against the mj_step calls inside them, on the same walkers:
+    (episode us per step, mj_step us per step, episode time / mj_step time, steps).
+
+    The episodes run as evolve runs them (the C loop). The mj_step time is measured on the same
+    trajectories: the same episodes again through the Python loop (bit-identical to the C loop,
+    tests/sim/test_mujoco_c_loop.py; checked here result by result) with every ``mj_step`` call
+    timed alone (the timer's own cost, calibrated on an empty call, subtracted)."""
+    config = load_config(REPO / config_path).with_overrides(engine="mujoco")
+    genomes = _genomes(db, episodes)
     for g in genomes[:3]:  # warm up (templates, the C loop)
         evaluate_loci(config, g)
-    episode_s = bare_s = 0.0
-    steps = 0
-    for g in genomes:
-        t0 = time.perf_counter()
-        result = evaluate_loci(config, g)
-        episode_s += time.perf_counter() - t0
-        n = max(1, round(result["sim_time_s"] / dt))
+    t0 = time.perf_counter()
+    fast = [evaluate_loci(config, g) for g in genomes]
+    episode_s = time.perf_counter() - t0
+    step, clock = mujoco.mj_step, time.perf_counter
+    spent = [0.0, 0]
+
+    def timed(m, d):
+        t = clock()
+        step(m, d)
+        spent[0] += clock() - t
+        spent[1] += 1
+
+    def empty(m, d):
+        t = clock()
+        spent[0] += clock() - t
+
+    spent[:] = [0.0, 0]
+    for _ in range(100_000):
+        empty(None, None)
+    overhead_s = spent[0] / 100_000
+    spent[:] = [0.0, 0]
+    with mock.patch.object(c_loop, "library", lambda: None), mock.patch.object(mujoco, "mj_step", timed):
+        slow = [evaluate_loci(config, g) for g in genomes]
+    if slow != fast:
+        sys.exit("the Python loop's results differ from the C loop's: the comparison is void")
+    steps = spent[1]
+    bare_s = spent[0] - steps * overhead_s
+    return 1e6 * episode_s / steps, 1e6 * bare_s / steps, episode_s / bare_s, steps
+
+
+def rest_step_cost(config_path: str, db: Path, episodes: int) -> float:
+    """us per bare mj_step from each walker's start pose without its servo (the walker falls and
+    lies still: cheaper steps than the episodes' own; docs/benchmarks.md's earlier measure)."""
+    config = load_config(REPO / config_path).with_overrides(engine="mujoco")
+    dt = config.physics.timestep_s
+    bare_s, steps = 0.0, 0
+    for g in _genomes(db, episodes):
+        n = max(1, round(evaluate_loci(config, g)["sim_time_s"] / dt))
         world = World(decode_for(config, g), config.physics)
         try:
             m, d = world.model, world.data
@@ -82,7 +124,7 @@ def step_costs(config_path: str, db: Path, episodes: int) -> tuple[float, float]
         finally:
             world.close()
         steps += n
-    return 1e6 * episode_s / steps, 1e6 * bare_s / steps
+    return 1e6 * bare_s / steps
 
 
 def main() -> None:
@@ -113,9 +155,13 @@ def main() -> None:
         scaling = [b / a for a, b in zip(mj1, mj, strict=True)]
         print(f"MuJoCo 2 workers / 1 worker by generation: {', '.join(f'{s:.2f}x' for s in scaling)} "
               "(goal: within 20 % of 2x, >= 1.6x)")  # fmt: skip
-        ep, bare = step_costs(args.config, Path(tmp) / "mujoco_1.sqlite", args.episodes)
-        print(f"MuJoCo episode {ep:.1f} us/step vs bare mj_step {bare:.1f} us/step on the same models: "
-              f"{ep / bare:.2f}x (goal <= 1.5x)")  # fmt: skip
+        db1 = Path(tmp) / "mujoco_1.sqlite"
+        ep, bare, ratio, steps = step_costs(args.config, db1, args.episodes)
+        print(f"MuJoCo episode {ep:.1f} us/step vs its own mj_step calls {bare:.1f} us/step, same walkers "
+              f"and trajectories ({steps} steps): {ratio:.2f}x (goal <= 1.5x)")  # fmt: skip
+        rest = rest_step_cost(args.config, db1, args.episodes)
+        print(f"  bare mj_step from the start pose without the servo (the walker falls and lies still): "
+              f"{rest:.1f} us/step; the episode is {ep / rest:.2f}x that")  # fmt: skip
         evolving = statistics.median(mj[later])
         length = runs["mujoco", 2][-1][1]
         print(

@@ -92,3 +92,48 @@ def test_a_compile_error_is_reported_not_raised(monkeypatch, tmp_path):
     assert c_loop.library() is None
     assert "failed" in c_loop.unavailable_reason()
     assert not list(tmp_path.rglob("*.so"))
+
+
+@pytest.mark.parametrize(
+    ("steps", "window", "longest"), [(600, 100, 250), (600, 400, 250), (37, 5, 250), (9, 1, 3)]
+)
+def test_chunks_end_where_the_stuck_rule_looks(steps, window, longest):
+    """The C loop's chunks (engines.base.chunk_length) cover the episode once, never cross a stuck
+    window's end (where the rules next look) and never exceed ``longest`` steps."""
+    from ppdw_sim.engines.base import chunk_length
+
+    a, ends = 0, []
+    while a < steps:
+        n = chunk_length(a, steps, window, longest)
+        assert 1 <= n <= longest
+        assert a // window == (a + n - 1) // window  # steps a+1 .. a+n lie in one window
+        a += n
+        ends.append(a)
+    assert a == steps
+    assert {e for e in ends if e % window == 0} == set(range(window, steps + 1, window))
+
+
+def test_the_c_loop_runs_windows_not_short_chunks(monkeypatch):
+    """A walker that lives for seconds runs in window-long chunks (fewer Python round trips), with the
+    result of 1-step chunks."""
+    from ppdw_sim.engines.mujoco import session as S
+
+    config = cfg("quadruped")
+    loci = G.random_loci(config.body, np.random.default_rng(2)).tolist()
+    sizes = []
+    real = S.MujocoSession._run_chunk
+
+    def spy(self, n, fall_z):
+        sizes.append(n)
+        return real(self, n, fall_z)
+
+    with monkeypatch.context() as m:
+        m.setattr(S.MujocoSession, "_run_chunk", spy)
+        chunked = evaluate_loci(config, loci)
+    with monkeypatch.context() as m:
+        m.setattr(S, "chunk_length", lambda a, steps, window: 1)
+        single = evaluate_loci(config, loci)
+    assert chunked == single
+    window = round(config.termination.stuck_window_s / config.physics.timestep_s)
+    assert chunked["sim_time_s"] > 1.0, "pick a walker that does not end in its first second"
+    assert max(sizes) == min(window, 250) > 25

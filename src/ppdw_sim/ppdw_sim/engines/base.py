@@ -5,8 +5,8 @@ An engine is a folder under ``engines/`` whose ``__init__.py`` holds an object s
 physics library. The loop (ppdw_sim.simulation) drives a :class:`Session` chunk by chunk:
 
 1. ``engine.session(plan, stepwise)`` builds the world, fills trace row 0 and returns the session;
-2. ``session.advance(fall_height_m)`` runs some steps (at most CHUNK_STEPS; exactly one when
-   stepwise) and fills their trace rows; it returns the last step whose row is complete. It may
+2. ``session.advance(fall_height_m)`` runs some steps (at most CHUNK_STEPS, or a chunk of
+   :func:`chunk_length`; exactly one when stepwise) and fills their trace rows; it returns the last step whose row is complete. It may
    stop early after a step whose height is below ``fall_height_m`` or whose trunk touches the
    ground (the rules then find that step);
 3. the loop applies the rules (ppdw_sim.episode.rules) to the completed rows, and ends the episode
@@ -29,6 +29,18 @@ from ppdw_sim.experiment.config import PhysicsConfig
 
 CHUNK_STEPS = 25
 """Steps an engine may run before the rules look (a session stops earlier on a fall or a crawl)."""
+
+LONG_CHUNK_STEPS = 250
+"""At most this many steps in one chunk of a loop without Python per step (MuJoCo's C loop)."""
+
+
+def chunk_length(a: int, steps: int, window: int, longest: int = LONG_CHUNK_STEPS) -> int:
+    """Steps to run after step ``a`` of ``steps``: up to the end of the stuck window (of ``window``
+    steps, episode.rules.stuck_window_steps) holding step a + 1, where the rules next look for a
+    stuck walker, and at most ``longest``. Falls and crawls still stop a chunk early, so the rows run
+    past an episode's end are at most those of the rarer endings (unstable, stuck mid-window: none)."""
+    return max(1, min(window - a % window, longest, steps - a))
+
 
 Pose = tuple[tuple[float, ...], tuple[float, ...]]
 """A frame's world pose: position xyz (m) and quaternion xyzw."""

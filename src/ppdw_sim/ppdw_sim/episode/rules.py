@@ -25,6 +25,11 @@ REASONS = ("unstable", "fell", "crawled", "stuck")
 """Every termination, in the order the rules test them within a step."""
 
 
+def stuck_window_steps(config: ExperimentConfig) -> int:
+    """The stuck rule's window (steps): stuck_window_s at the configured time step, at least 1."""
+    return max(1, int(round(config.termination.stuck_window_s / config.physics.timestep_s)))
+
+
 class Rules:
     """The termination rules of one episode on its trace (module doc)."""
 
@@ -38,7 +43,7 @@ class Rules:
             raise ValueError("the trace's start height (row 0) must be filled before the rules")
         self.fall_height_m = term.fall_height_ratio * start
         self.stuck2 = term.stuck_distance_m**2
-        self.window = max(1, int(round(term.stuck_window_s / config.physics.timestep_s)))
+        self.window = stuck_window_steps(config)
 
     def first(self, k1: int, k2: int) -> tuple[int, str | None]:
         """The first step k in [k1, k2] (1 <= k1 <= k2) that ends the episode and why, else (k2, None)."""

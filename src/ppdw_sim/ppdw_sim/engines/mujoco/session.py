@@ -3,7 +3,8 @@
 Compliant joints are passive (joint stiffness and damping inside MuJoCo) and the oscillators'
 targets are open-loop in time, so the position servo's plan of the whole episode is known in
 advance (World.servo_plan at the plan's command times; per step only the feedback term kp q / h is
-added, World.set_servo) and the steps run in chunks of CHUNK_STEPS in a tight loop of ``mj_step``
+added, World.set_servo) and the steps run in chunks (CHUNK_STEPS in Python; in C, engines.base.chunk_length:
+up to the next stuck-window end) in a tight loop of ``mj_step``
 (``mujoco.rollout`` was tried: ~3 ms per call here, more than a chunk's steps). Every step's state
 (joint angles and velocities, base pose) and sensors (the COG, the feet's centres of mass,
 trunk-ground contacts) are stored as raw rows [q | v | sensors]; completed rows become the trace's
@@ -26,10 +27,11 @@ import mujoco
 import numpy as np
 
 from ppdw_sim.actuation.servo_model import ServoJoints
-from ppdw_sim.engines.base import CHUNK_STEPS
+from ppdw_sim.engines.base import CHUNK_STEPS, chunk_length
 from ppdw_sim.engines.mujoco import c_loop
 from ppdw_sim.engines.mujoco.world import World
 from ppdw_sim.episode.plan import EpisodePlan
+from ppdw_sim.episode.rules import stuck_window_steps
 from ppdw_sim.episode.trace import Trace
 
 log = logging.getLogger(__name__)
@@ -77,6 +79,7 @@ class MujocoSession:
         self._fill(0)
         self.idx = [world.joint_index[j.name] for j in spec.movable_joints]
         self._set_commands()
+        self.window = stuck_window_steps(config)  # the C loop's chunks end where the stuck rule looks
         self.a = 0  # steps run
 
     def _set_commands(self) -> None:
@@ -149,9 +152,12 @@ class MujocoSession:
             self._fill(self.a)
             return self.complete
         # on a slope the fall height is along the ground normal: only the rules see it
-        self.a += self._run_chunk(
-            min(CHUNK_STEPS, steps - self.a), fall_height_m if self.up is None else -np.inf
+        n = (
+            chunk_length(self.a, steps, self.window)
+            if self.c_chunk is not None
+            else min(CHUNK_STEPS, steps - self.a)
         )
+        self.a += self._run_chunk(n, fall_height_m if self.up is None else -np.inf)
         if self.a == steps:
             mujoco.mj_forward(self.world.model, self.world.data)
             self.sensors[steps] = self.world.data.sensordata
