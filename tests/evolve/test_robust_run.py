@@ -257,3 +257,14 @@ def test_report_shows_nominal_and_robust_fitness_side_by_side(tmp_path):
         options=ReportOptions(robustness=False, render=False),
     ).read_text()
     assert "Robust fitness" not in text
+
+
+def test_report_names_the_engine_cycle_of_the_conditions():
+    """A converged config's conditions run in MuJoCo and pybullet in turn: the section says so."""
+    from types import SimpleNamespace
+
+    from ppdw_evolve.report import robust_fitness
+
+    config = load_config(REPO / "configs" / "replicate_exp2_torso_pinned.yaml")
+    lines = robust_fitness.section(SimpleNamespace(config=config, walkers=[]))
+    assert "timestep_scale [0.5, 1], engine cycle [same, other]." in "\n".join(lines)

@@ -48,7 +48,10 @@ def section(run: data.RunData) -> list[str]:
     pert = run.config.perturbations
     if pert is None:
         return []
-    kinds = ", ".join(f"{k} [{lo:g}, {hi:g}]" for k, (lo, hi) in pert.ranges.items())
+    kinds = [f"{k} [{lo:g}, {hi:g}]" for k, (lo, hi) in pert.ranges.items()]
+    if pert.engines:  # the conditions cycle through these engines (not drawn)
+        kinds.append(f"engine cycle [{', '.join(pert.engines)}]")
+    kinds = ", ".join(kinds)
     return [
         "## Robust fitness: nominal and perturbed", "",
         f"The GA selected on **{run.config.ga.fitness}** fitness over {pert.conditions} perturbed "
