@@ -21,9 +21,9 @@ from typing import Any
 
 import yaml
 
+from ppdw_evolve.atomic_file import write_text_atomic
 from ppdw_evolve.mcap.reader import part_paths, scan
 from ppdw_evolve.mcap.recorder import DEFAULT_ROS_DISTRO
-from ppdw_evolve.mcap.repair import fsync_dir
 from ppdw_evolve.mcap.schema import bag_metadata_dict
 
 _LOG = logging.getLogger(__name__)
@@ -84,15 +84,7 @@ def write_bag_metadata(folder: str | os.PathLike[str], files: list[Path] | None 
     """Write ``folder/metadata.yaml`` for ``files`` (see :func:`bag_metadata`) atomically; its path."""
     root = Path(folder)
     text = metadata_text(bag_metadata(root, files))
-    path = root / METADATA_FILE
-    tmp = root / f".{METADATA_FILE}.tmp"
-    with open(tmp, "w", encoding="utf-8") as fh:
-        fh.write(text)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-    fsync_dir(root)
-    return path
+    return write_text_atomic(root / METADATA_FILE, text)
 
 
 def read_bag_metadata(folder: str | os.PathLike[str]) -> dict[str, Any] | None:

@@ -31,6 +31,7 @@ from mcap.records import Channel, Metadata, Schema
 from mcap.records import Message as McapMessage
 from mcap.writer import CompressionType, Writer
 
+from ppdw_evolve.atomic_file import fsync_dir
 from ppdw_evolve.mcap.reader import RecordStream, is_finished
 from ppdw_evolve.mcap.schema import bag_metadata_yaml
 
@@ -192,13 +193,3 @@ def repair(
 def repair_all(paths: list[Path], marker_topic: str | None = None) -> list[RepairResult]:
     """:func:`repair` every file that needs it; the results of those repaired."""
     return [r for p in paths if (r := repair(p, marker_topic)) is not None]
-
-
-def fsync_dir(folder: Path) -> None:
-    """fsync a directory, so a rename into it survives a power loss (best effort)."""
-    with contextlib.suppress(OSError):
-        fd = os.open(folder, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)

@@ -26,6 +26,7 @@ import shutil
 from collections.abc import Iterator
 from pathlib import Path
 
+from ppdw_evolve.atomic_file import write_text_atomic
 from ppdw_evolve.store.results import StoreError
 
 MARKER = "ppdw_export.json"
@@ -133,7 +134,7 @@ def _commit(root: Path, staging: Path, identity: dict[str, str], seeds: list[int
     files.update({str(s): names for s, names in sets.items()})
     doc = {**identity, "exported_at": dt.datetime.now(dt.UTC).isoformat(timespec="milliseconds"),
            "files": dict(sorted(files.items(), key=lambda kv: int(kv[0])))}  # fmt: skip
-    _write_atomic(root / MARKER, json.dumps(doc, indent=2) + "\n")  # the folder is this run's first
+    write_text_atomic(root / MARKER, json.dumps(doc, indent=2) + "\n")  # the folder is this run's first
     for names in new.values():
         for name in names:
             os.replace(staging / name, root / name)
@@ -148,12 +149,3 @@ def _same_genome(root: Path, staging: Path, seed: int) -> bool:
         return (root / name).read_bytes() == (staging / name).read_bytes()
     except OSError:
         return False
-
-
-def _write_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "w", encoding="utf-8") as fh:
-        fh.write(text)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
