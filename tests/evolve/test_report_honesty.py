@@ -152,7 +152,7 @@ def test_hip_passive_swing_rows_for_single_actuator_walkers_with_compliant_hips(
 
     torso, hip = walker(0, -0.75), walker(1, -0.25)
     run = RunData("x.sqlite", {"config_name": "hips"}, config, [0, 1], {}, [torso, hip])
-    rows = passive_swing.hip_rows(run)
+    rows = passive_swing.hip_rows(passive_swing.hip_swings(run))
     assert [(r[0], r[1], r[3]) for r in rows] == [("0", "torso", "upper_hip"), ("0", "torso", "lower_hip")]
     assert [r[7] for r in rows] == [
         "0.00",
@@ -166,3 +166,41 @@ def test_hip_passive_swing_rows_for_single_actuator_walkers_with_compliant_hips(
     assert "None of this run's best walkers has a compliant hip." in "\n".join(passive_swing.hip_section(run))
     run.config = config_from_dict({"name": "b", "body": "biped", "duration_s": 1.0})
     assert passive_swing.hip_section(run) == []
+
+
+def test_the_paper_torso_pattern_needs_a_swinging_sagittal_compliant_hip_and_stiff_knee_and_ankle():
+    """Section 4.1's feature 3, walker by walker: the verdict follows each criterion."""
+    from ppdw_evolve.report import passive_swing as ps
+    from ppdw_sim.description.control import Compliance
+
+    body = "biped_single_actuator"
+    config = config_from_dict({"name": "hips", "body": body, "duration_s": 1.0})
+
+    def walker(seed, stiff_legs):
+        exact = {"actuated_set": -0.75}  # torso
+        if stiff_legs:
+            exact |= {"knee.elasticity": 1.0, "ankle.elasticity": 1.0}  # Ce 1e4: fixed
+        loci = named_loci(body, exact=exact, suffix={"elasticity": -0.5, "viscosity": -0.5})
+        result = {"fitness": 0.5, "distance_m": 0.5, "sim_time_s": 1.0, "terminated": None}
+        return Walker(seed, 0, 0, loci, result, decode(body, loci))
+
+    free = Compliance(elasticity=1.0, viscosity=1.0)
+
+    def swing(seed, **kw):
+        base = dict(seed=seed, actuated="torso", fitness=0.5, hip_set="lower_hip", compliance=free,
+                    sagittal_share=0.9, swing_deg=12.0, dominant_hz=1.0, walk_hz=1.0, dft_at_walk_deg=8.0)  # fmt: skip
+        return ps.HipSwing(**(base | kw))
+
+    assert ps._paper_hip(swing(0))
+    assert not ps._paper_hip(swing(0, sagittal_share=0.3))  # a roll or yaw hip
+    assert not ps._paper_hip(swing(0, swing_deg=2.0))  # barely moves
+    assert not ps._paper_hip(swing(0, dominant_hz=2.0))  # twice the walking frequency
+    assert not ps._paper_hip(swing(0, compliance=Compliance(elasticity=500.0, viscosity=1.0)))  # fixed
+    run = RunData("x.sqlite", {"config_name": "hips"}, config, [0, 1, 2], {},
+                  [walker(0, True), walker(1, False), walker(2, True)])  # fmt: skip
+    rows = ps.torso_pattern_rows(run, [swing(0), swing(1), swing(2, sagittal_share=0.1)])
+    assert [(r[0], r[2], r[3], r[4], r[5]) for r in rows] == [
+        ("0", "lower_hip", "fixed", "fixed", "yes"),
+        ("1", "lower_hip", "free", "free", "no"),  # knee and ankle compliant: not the paper's
+        ("2", "none", "fixed", "fixed", "no"),
+    ]

@@ -14,7 +14,10 @@ dominant frequency and how sagittal its evolved axis is.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
+from ppdw_sim.description.control import Compliance
 
 from ppdw_evolve.report import data, paper
 from ppdw_evolve.report import markdown as md
@@ -86,9 +89,35 @@ HIP_HEAD = [
 ]  # fmt: skip
 
 
-def hip_rows(run: data.RunData) -> list[list[str]]:
-    """One row per compliant hip set of each best walker (plausible ones, by seed)."""
-    rows = []
+@dataclass(frozen=True)
+class HipSwing:
+    """One compliant hip set of a best walker, re-simulated (its centre or left joint)."""
+
+    seed: int
+    actuated: str
+    fitness: float
+    hip_set: str
+    compliance: Compliance
+    sagittal_share: float  # |a_y| of the hip's unit axis (1: pure pitch)
+    swing_deg: float | None  # half peak-to-peak after 1 s
+    dominant_hz: float | None
+    walk_hz: float | None  # 1 / T
+    dft_at_walk_deg: float | None
+
+    @property
+    def compliance_class(self) -> str:
+        return data.classify_compliance(self.compliance.elasticity, self.compliance.viscosity)
+
+    @property
+    def dominant_x_t(self) -> float | None:
+        if self.dominant_hz is None or self.walk_hz is None:
+            return None
+        return self.dominant_hz / self.walk_hz
+
+
+def hip_swings(run: data.RunData) -> list[HipSwing]:
+    """Every compliant hip set of each best walker (plausible ones, by seed)."""
+    out = []
     for w in sorted(run.walkers, key=lambda w: w.seed):
         sets = {s: c for s, c in w.compliant_sets.items() if s in HIP_JOINTS}
         if not sets or not w.plausible_walker:
@@ -104,13 +133,66 @@ def hip_rows(run: data.RunData) -> list[list[str]]:
             x = rec.q_rad[:, rec.names.index(name)]
             deg = np.degrees(x)
             f, a = spectrum(rec.t_s, deg)
-            dom = dominant_frequency_hz(rec.t_s, x)
-            rows.append([
-                str(w.seed), w.actuated_type, md.fmt(w.fitness), s, md.sci(c.elasticity), md.sci(c.viscosity),
-                data.classify_compliance(c.elasticity, c.viscosity), md.fmt(abs(float(joint.axis[1]))),
-                md.fmt(settled_swing(rec.t_s, deg)), md.fmt(dom),
-                md.fmt(None if dom is None or walk_hz is None else dom / walk_hz), md.fmt(amplitude_at(f, a, walk_hz)),
-            ])  # fmt: skip
+            out.append(HipSwing(
+                w.seed, w.actuated_type, w.fitness, s, c, abs(float(joint.axis[1])), settled_swing(rec.t_s, deg),
+                dominant_frequency_hz(rec.t_s, x), walk_hz, amplitude_at(f, a, walk_hz),
+            ))  # fmt: skip
+    return out
+
+
+def hip_rows(swings: list[HipSwing]) -> list[list[str]]:
+    """The hip table's rows."""
+    return [
+        [str(h.seed), h.actuated, md.fmt(h.fitness), h.hip_set, md.sci(h.compliance.elasticity),
+         md.sci(h.compliance.viscosity), h.compliance_class, md.fmt(h.sagittal_share), md.fmt(h.swing_deg),
+         md.fmt(h.dominant_hz), md.fmt(h.dominant_x_t), md.fmt(h.dft_at_walk_deg)]
+        for h in swings
+    ]  # fmt: skip
+
+
+SAGITTAL_MIN_SHARE = 0.7
+"""A hip axis is sagittal if |a_y| >= this (within ~45 deg of pure pitch)."""
+SWING_MIN_DEG = 5.0
+"""A hip swings if its half peak-to-peak after 1 s is at least this."""
+WALK_BAND = (0.8, 1.25)
+"""... at the walking frequency if its dominant frequency x T lies in this band."""
+TORSO_PATTERN_HEAD = [
+    "seed", "fitness (m)", "swinging sagittal compliant hip (free or suspension)", "knee class",
+    "ankle class", "moves as the paper's torso walker",
+]  # fmt: skip
+
+
+def _paper_hip(h: HipSwing) -> bool:
+    """High compliance for sagittal rotation, swinging at the walking frequency (module constants)."""
+    k = h.dominant_x_t
+    return (
+        h.compliance_class in ("free", "suspension")
+        and h.sagittal_share >= SAGITTAL_MIN_SHARE
+        and h.swing_deg is not None
+        and h.swing_deg >= SWING_MIN_DEG
+        and k is not None
+        and WALK_BAND[0] <= k <= WALK_BAND[1]
+    )
+
+
+def torso_pattern_rows(run: data.RunData, swings: list[HipSwing]) -> list[list[str]]:
+    """Per torso-actuated best walker (plausible, by seed): does it have the paper's physical features
+    (section 4.1, feature 3: high compliance at the hip for sagittal rotation, low at knee and ankle)?"""
+    rows = []
+    for w in sorted(run.walkers, key=lambda w: w.seed):
+        if w.actuated_type != "torso" or not w.plausible_walker:
+            continue
+        hips = [h.hip_set for h in swings if h.seed == w.seed and _paper_hip(h)]
+        classes = {
+            s: data.classify_compliance(c.elasticity, c.viscosity)
+            for s, c in w.compliant_sets.items()
+            if s in ("knee", "ankle")
+        }
+        stiff = all(classes.get(s) == "fixed" for s in ("knee", "ankle"))
+        rows.append([
+            str(w.seed), md.fmt(w.fitness), ", ".join(hips) or "none", classes.get("knee", "-"),
+            classes.get("ankle", "-"), "yes" if hips and stiff else "no",
+        ])  # fmt: skip
     return rows
 
 
@@ -120,7 +202,8 @@ def hip_section(run: data.RunData) -> list[str]:
     if run.body != data.SINGLE_ACTUATOR_BODY:
         return []
     head = ["## Compliant hips: passive swing (section 4.1)", ""]
-    rows = hip_rows(run)
+    swings = hip_swings(run)
+    rows = hip_rows(swings)
     intro = (
         "Every seed's best walker (completed, not an exploit) whose hip sets are compliant (every type but "
         "hip), each compliant hip re-simulated. The paper's torso walker has a highly compliant hip for "
@@ -128,7 +211,22 @@ def hip_section(run: data.RunData) -> list[str]:
         "swing. 'sagittal share' = |y component| of the hip's unit axis (1: pure pitch, sagittal); "
         "'dominant x T' = 1: the hip swings at the walking frequency."
     )
-    return _table_section(head, intro, HIP_HEAD, rows, "hip")
+    lines = _table_section(head, intro, HIP_HEAD, rows, "hip")
+    pattern = torso_pattern_rows(run, swings)
+    if not pattern:
+        return lines
+    n = sum(r[-1] == "yes" for r in pattern)
+    return lines + [
+        "**The paper's torso walker, feature by feature** (section 4.1's feature 3: high compliance at the "
+        "hip for sagittal rotation, low compliance at knee and ankle, so thigh and shin act as one link). "
+        f"Per torso-actuated best walker: a hip set counts if it is free or suspension, its axis is sagittal "
+        f"(|a_y| >= {SAGITTAL_MIN_SHARE:g}) and it swings at least {SWING_MIN_DEG:g} deg at the walking "
+        f"frequency (dominant x T in [{WALK_BAND[0]:g}, {WALK_BAND[1]:g}]); knee and ankle count as low "
+        f"compliance if fixed. **{n} of {len(pattern)}** torso walkers move that way.",
+        "",
+        md.table(TORSO_PATTERN_HEAD, pattern),
+        "",
+    ]
 
 
 def _table_section(
