@@ -85,3 +85,27 @@ def test_results_with_and_without_the_patch_are_bit_identical(monkeypatch):
     monkeypatch.setattr(M, "PATCH", False)
     slow = [evaluate_loci(c, g) for c, g in items]
     assert fast == slow
+
+
+def test_a_structure_leaves_both_caches_together(monkeypatch):
+    """Past the cache's size the oldest structure's template and compiled model go together, so no
+    compiled model outlives its template (and a later walker of it is compiled afresh, same result)."""
+    monkeypatch.setattr(M, "_TEMPLATES", {})
+    monkeypatch.setattr(M, "_COMPILED", {})
+    monkeypatch.setattr(M, "_MAX_TEMPLATES", 2)
+    config = cfg("exp1_biped")
+    rng = np.random.default_rng(4)
+    keys, first = [], None
+    while len(keys) < 4:
+        loci = G.random_loci(config.body, rng).tolist()
+        spec = decode_for(config, loci)
+        key = M._structure(spec)
+        if key in keys:
+            continue
+        keys.append(key)
+        result = evaluate_loci(config, loci)
+        first = first or (loci, result)
+        assert set(M._COMPILED) <= set(M._TEMPLATES) and len(M._TEMPLATES) <= 2
+        assert key in M._COMPILED
+    assert keys[0] not in M._TEMPLATES and keys[0] not in M._COMPILED
+    assert evaluate_loci(config, first[0]) == first[1]

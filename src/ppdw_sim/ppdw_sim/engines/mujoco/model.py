@@ -138,9 +138,10 @@ def build_model(spec: WalkerSpec, physics: PhysicsConfig) -> tuple[mujoco.MjMode
     template = _TEMPLATES.get(key)
     if template is None:
         template = _Template(mujoco.MjSpec.from_string(to_mjcf(spec, physics)), spec)
-        if len(_TEMPLATES) >= _MAX_TEMPLATES:
-            _TEMPLATES.pop(next(iter(_TEMPLATES)))
-            _COMPILED.pop(next(iter(_COMPILED)), None)
+        if len(_TEMPLATES) >= _MAX_TEMPLATES:  # the oldest structure leaves both caches
+            oldest = next(iter(_TEMPLATES))
+            _TEMPLATES.pop(oldest)
+            _COMPILED.pop(oldest, None)
         _TEMPLATES[key] = template
     _set_numbers(template, spec, physics)
     model = template.mj.compile()
