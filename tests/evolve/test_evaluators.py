@@ -221,3 +221,35 @@ def test_large_batches_come_back_whole_and_in_order(dask_evaluator):
     with LocalEvaluator(CONFIG, jittery_eval, workers=2) as pool:
         assert pool.evaluate(g) == expected
     assert dask_evaluator.evaluate(g) == expected
+
+
+class _LostThenFound:
+    """A distributed future whose result is lost with its worker, then computed again."""
+
+    def __init__(self, key: int, results: list[dict]) -> None:
+        self.key, self.results, self.status = key, results, "finished"
+
+    def add_done_callback(self, fn) -> None:
+        self.status = "lost"  # the worker died holding the result: the callback sees "lost"
+        fn(self)
+        self.status = "finished"  # the scheduler ran the task again
+
+    def done(self) -> bool:
+        return self.status != "lost"
+
+
+def test_a_result_lost_with_its_worker_is_waited_for_not_an_error():
+    """A killed worker's finished tasks go "lost" and run again (distributed's own gather waits for
+    them): the batch is not failed, its results come back whole."""
+    from ppdw_evolve.evaluation.batch import Batch, FutureTracker
+    from ppdw_evolve.evaluation.dask_backend import DaskEvaluator, task_failed
+
+    genomes = np.zeros((3, N_LOCI))
+    tasks = [[{"fitness": 1.0}], [{"fitness": 2.0}, {"fitness": 3.0}]]
+    ev = DaskEvaluator.__new__(DaskEvaluator)  # no cluster: the client is a stand-in
+    ev._tracker = FutureTracker(task_failed)
+    ev._client = type("Client", (), {"gather": staticmethod(lambda fs: [f.results for f in fs])})()
+    batch = ev._tracker.track(Batch(genomes), [_LostThenFound(i, r) for i, r in enumerate(tasks)])
+    batch.starts = [0, 1]
+    assert not batch.failed
+    assert [r["fitness"] for r in ev.wait_first([batch]).results] == [1.0, 2.0, 3.0]

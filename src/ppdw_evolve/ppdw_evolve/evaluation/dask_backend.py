@@ -30,6 +30,16 @@ from ppdw_evolve.evaluation.tls import plain_tcp_warning
 
 log = logging.getLogger(__name__)
 
+FAILED = ("error", "cancelled")
+"""Future states that end a task (as distributed's own gather reads them): "lost" is not one, the
+scheduler computes a result lost with its worker again."""
+
+
+def task_failed(future: Any) -> bool:
+    """Whether a finished task's future ended it (:data:`FAILED`; the tracker's predicate)."""
+    return future.status in FAILED
+
+
 JOBQUEUE_WAIT_S = 6 * 3600.0
 """How long a batch-queue cluster may take to start its first worker job (s)."""
 
@@ -99,7 +109,7 @@ class DaskEvaluator(Evaluator):
             )
             self._client = Client(self._cluster)
             self.workers = int(workers)
-        self._tracker = FutureTracker(lambda f: f.status != "finished")
+        self._tracker = FutureTracker(task_failed)
         self._config_future = self._client.scatter(config, broadcast=True, hash=False)
         log.info("dask evaluator: %d workers at %s", self.workers, self._client.scheduler.address)
 
@@ -156,18 +166,28 @@ class DaskEvaluator(Evaluator):
         if batch.done:
             return batch
         if batch.failed:
-            start, bad = next(
-                (s, f)
-                for s, f in zip(batch.starts, batch.handle, strict=True)
-                if f.done() and f.status != "finished"
-            )
-            if bad.status == "error":
-                i, exc = item_error(bad.exception())
-                raise EvaluationError(f"genome {start + i} failed: {exc!r}")
-            raise EvaluationError(f"genome {start} failed: {f'task {bad.status}'!r}")
-        results = [r for task in self._client.gather(batch.handle) for r in task]
+            self._raise_failure(batch)
+        try:  # a result lost with its worker is computed again: gather waits for it
+            results = [r for task in self._client.gather(batch.handle) for r in task]
+        except Exception as exc:  # noqa: BLE001 - a task failed after all: name its genome
+            self._raise_failure(batch)
+            raise EvaluationError(f"dask: gathering results failed: {exc!r}") from exc
         batch.results = check_results(results, len(batch.genomes))
         return batch
+
+    def _raise_failure(self, batch: Batch) -> None:
+        """EvaluationError naming the first genome of the batch whose task errored or was cancelled
+        (nothing if none has: a task whose result was lost with its worker runs again)."""
+        bad = next(
+            ((s, f) for s, f in zip(batch.starts, batch.handle, strict=True) if f.status in FAILED), None
+        )
+        if bad is None:
+            return
+        start, future = bad
+        if future.status == "error":
+            i, exc = item_error(future.exception())
+            raise EvaluationError(f"genome {start + i} failed: {exc!r}")
+        raise EvaluationError(f"genome {start} failed: {f'task {future.status}'!r}")
 
     def cancel(self, batches: Sequence[Batch]) -> None:
         """Cancel the batches' tasks."""
