@@ -346,7 +346,8 @@ def test_sigterm_sends_the_safe_pose_and_exits_cleanly(rigs):
     rig.publish(["torso"], [-0.2])
     n = rig.wait_target(1500.0 - 636.6 * 0.2)
     rig.bridge.popen.send_signal(signal.SIGTERM)
-    assert rig.bridge.wait(20.0) == 0
+    code = rig.bridge.wait(20.0)
+    assert code == 0, f"exit {code}:\n{rig.bridge.output()[-3000:]}"
     assert [qus(e.value_us) for e in rig.targets()[n:]] == [qus(1500.0 + 63.66)]
     assert "Traceback" not in rig.bridge.output()
 

@@ -1,7 +1,8 @@
 """main() plumbing shared by the package's nodes: init, spin, clean shutdown on SIGINT/SIGTERM.
 
 rclpy's default signal handlers turn SIGINT and SIGTERM into an ExternalShutdownException out of
-spin; the node's ``close()`` then runs (the bridge sends its safe pose: the serial port needs no
+spin (or, when the signal lands inside a callback, into that callback's error on the shut-down
+context, which counts as the same clean stop); the node's ``close()`` then runs (the bridge sends its safe pose: the serial port needs no
 ROS context). A :class:`StartupError` is a configuration problem reported as one clear log line
 (exit status 1); so is a parameter the node does not declare: every :class:`ManagedNode` is a
 ``ppdw_sim.nodes.parameters.StrictParameters`` and calls ``refuse_unknown_overrides()`` once its
@@ -52,6 +53,12 @@ def run(factory: Callable[[], ManagedNode], name: str, args: list[str] | None = 
         code = 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        if rclpy.ok():
+            raise  # a real failure: the traceback says where
+        # SIGINT/SIGTERM shut the context down while a callback ran (its publish or timer then raises
+        # on the invalid context instead of spin raising ExternalShutdownException): a clean stop
+        rclpy.logging.get_logger(name).debug("stopped by a signal inside a callback", exc_info=True)
     finally:
         if node is not None:
             node.close()
