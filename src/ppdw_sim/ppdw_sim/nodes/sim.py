@@ -294,6 +294,10 @@ def main(args: list[str] | None = None) -> None:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        if rclpy.ok():
+            raise
+        # a signal shut the context down inside a callback (its publish then raised): a normal stop
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
