@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import re
 import sqlite3
 import xml.etree.ElementTree as ET
@@ -100,6 +102,19 @@ def test_report_from_tiny_real_run(runs, tmp_path, capsys):
     assert "<table>" in (out / "report.html").read_text()
     assert "- physics engine: `pybullet`" in md
     assert "## Compliant joints: do the dampers deliver c v?" in md
+    # the summary: the same numbers as the tables below it, and summary.json
+    summary = json.loads((out / "summary.json").read_text())
+    assert md.index("## Summary: this run against the paper") < md.index("## Fig. 4")
+    with ResultsStore.open_readonly(runs["exp2"]) as store:
+        genomes = sum(1 for _ in store.individual_columns(("loci",)))
+    assert summary["seeds"] == 3 and summary["episodes"] == genomes
+    assert sum(summary["best_by_type"].values()) == summary["best_walkers"] == 3
+    conv_rows = tables(md)["Convergence: time step and engine"]
+    assert summary["convergence"]["converged"] == sum(r[-1] == "yes" for r in conv_rows)
+    assert [g["met"] for g in summary["goals"]][2:] == [
+        summary["convergence"]["converged"] / 3 >= 0.6,
+        summary["convergence"]["other_engine_keeps"] / 3 >= 0.5,
+    ]
 
     with ResultsStore.open_readonly(runs["exp2"]) as store:
         bests = [store.best_individual(s) for s in store.seeds()]
@@ -252,3 +267,17 @@ def test_bad_databases_give_clear_errors(runs, tmp_path, capsys):
     assert report_cli.main(["--db", str(runs["exp2"]), "--out", str(tmp_path / "r"), "--active-db", str(runs["exp2"]),
                             "--no-render", "--no-robustness"]) == 2  # fmt: skip
     assert "must be an active-only run" in capsys.readouterr().err
+
+
+def test_goals_apply_only_where_they_can_be_judged():
+    from ppdw_evolve.report import goals
+
+    base = {"best_walkers": 10, "free_suspension_share": 0.45, "pinned_type": None,
+            "best_by_type": {"hip": 6, "knee": 2, "ankle": 1, "torso": 1},
+            "convergence": {"walkers": 10, "converged": 5, "other_engine_keeps": 7}}  # fmt: skip
+    met = [g["met"] for g in goals.goals(base)]
+    assert met == [True, True, False, True]  # 10 % torso, 45 %, 50 % < 60 %, 70 %
+    pinned = goals.goals(base | {"pinned_type": "torso"})
+    assert pinned[0]["met"] is None  # a run that pins the torso cannot show that it emerges
+    unswept = goals.goals(base | {"convergence": None, "best_by_type": None})
+    assert [g["met"] for g in unswept] == [None, True, None, None]

@@ -20,6 +20,7 @@ from ppdw_evolve.report import (
     data,
     exp2,
     figs67,
+    goals,
     ordering,
     passive_swing,
     robust_fitness,
@@ -229,9 +230,11 @@ def _robustness(run: data.RunData, out: Path, rep: RobustnessReport) -> list[str
     return lines
 
 
-def _convergence(run: data.RunData, out: Path, rep: RobustnessReport, opt: ReportOptions) -> list[str]:
-    """The convergence section: the robustness checks' nominal, dt/2 and other-engine episodes
-    (not re-simulated), plus the dt/4 and dt/10 sweep in every engine if ``opt.convergence_sweep``."""
+def _convergence(
+    run: data.RunData, out: Path, rep: RobustnessReport, opt: ReportOptions
+) -> tuple[list[str], list[conv.WalkerConvergence]]:
+    """The convergence section and its study: the robustness checks' nominal, dt/2 and other-engine
+    episodes (not re-simulated), plus the dt/4 and dt/10 sweep in every engine if ``opt.convergence_sweep``."""
     cfg = {k: v for k, v in run.config.to_dict().items() if k != "source_path"}
     own, walkers, known = run.config.physics.engine, [], {}
     loci = {w.seed: tuple(w.loci) for w in run.walkers}
@@ -264,7 +267,7 @@ def _convergence(run: data.RunData, out: Path, rep: RobustnessReport, opt: Repor
             "`convergence --db DB` adds dt/4 and dt/10 in every engine (a table of every episode and a plot).",
             "",
         ]
-    return lines
+    return lines, results
 
 
 def build_report(
@@ -295,6 +298,7 @@ def build_report(
             lines += [Path(opt.notes).read_text().rstrip(), ""]
         except OSError as exc:
             raise data.ReportError(f"cannot read --notes {opt.notes}: {exc}") from None
+    head_end = len(lines)
     lines += (
         _fig4(run, out)
         + robust_fitness.section(run)
@@ -305,9 +309,14 @@ def build_report(
     )
     lines += damper_check.section(run)
     lines += _table10(run, out) + type_share.section(run, out) + _pictures(run, out, opt.render)
+    results = None
     if rep is not None:
-        lines += _robustness(run, out, rep) + _convergence(run, out, rep, opt)
+        conv_lines, results = _convergence(run, out, rep, opt)
+        lines += _robustness(run, out, rep) + conv_lines
     lines += trials.section(db)
+    summary = goals.summary(run, results)
+    goals.write(summary, out)
+    lines[head_end:head_end] = goals.section(summary)  # right after the header: the run in a few numbers
     text = "\n".join(lines) + "\n"
     path = out / "report.md"
     path.write_text(text)
