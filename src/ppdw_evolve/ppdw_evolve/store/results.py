@@ -36,6 +36,8 @@ from typing import Any
 
 import numpy as np
 
+from ppdw_evolve.store.run_lock import RunLock, RunLockedError
+
 log = logging.getLogger(__name__)
 
 SCHEMA_VERSION = 2
@@ -98,6 +100,10 @@ class StoreExistsError(StoreError):
 
 class ConfigMismatchError(StoreError):
     """Resume was requested with a config different from the stored one."""
+
+
+class StoreLockedError(StoreError):
+    """Another process's run is writing the database (store/run_lock.py)."""
 
 
 class SchemaError(StoreError):
@@ -190,6 +196,16 @@ def _num(value: Any) -> Any:
     return None if math.isnan(x) else x
 
 
+def _lock_run(path: Path) -> RunLock:
+    """The run's writer lock (StoreLockedError if another process holds it)."""
+    if path.parent and not path.parent.exists():
+        path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        return RunLock(path)
+    except RunLockedError as exc:
+        raise StoreLockedError(str(exc)) from None
+
+
 class ResultsStore:
     """One results database; use the ``create`` / ``resume`` / ``open_readonly`` constructors."""
 
@@ -198,12 +214,20 @@ class ResultsStore:
         self.path = path
         self.readonly = readonly
         self._conn = conn
+        self._lock: RunLock | None = None  # held by a run's writer (create / resume)
 
     # --------------------------------------------------------------------------- opening
     @classmethod
     def create(cls, path: str | Path, config: Any) -> ResultsStore:
-        """A new run in ``path``; refuses (StoreExistsError) if the database already holds a run."""
-        store = cls._open_rw(Path(path))
+        """A new run in ``path``; refuses (StoreExistsError) if the database already holds a run, and
+        (StoreLockedError) while another process's run writes it."""
+        lock = _lock_run(Path(path))
+        try:
+            store = cls._open_rw(Path(path))
+        except BaseException:
+            lock.release()
+            raise
+        store._lock = lock
         if store._has_run():
             info = store.run_info()
             n = store._conn.execute("SELECT COUNT(*) FROM generation").fetchone()[0]
@@ -232,7 +256,13 @@ class ResultsStore:
         path = Path(path)
         if not path.exists():
             raise StoreError(f"cannot resume: {path} does not exist")
-        store = cls._open_rw(path)
+        lock = _lock_run(path)
+        try:
+            store = cls._open_rw(path)
+        except BaseException:
+            lock.release()
+            raise
+        store._lock = lock
         if not store._has_run():
             store.close()
             raise StoreError(f"cannot resume: {path} holds no run")
@@ -363,8 +393,11 @@ class ResultsStore:
         return self._conn.execute("SELECT COUNT(*) FROM run").fetchone()[0] > 0
 
     def close(self) -> None:
-        """Close the connection (idempotent)."""
+        """Close the connection and give up the run's lock (idempotent)."""
         self._conn.close()
+        if self._lock is not None:
+            self._lock.release()
+            self._lock = None
 
     def __enter__(self) -> ResultsStore:
         return self
