@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ppdw_evolve.report import convergence as conv
-from ppdw_evolve.report import data
+from ppdw_evolve.report import data, paper
 from ppdw_evolve.report import markdown as md
 
 TORSO_SEEDS_MIN = 0.10
@@ -51,9 +51,7 @@ def summary(run: data.RunData, results: Sequence[conv.WalkerConvergence] | None)
     if out["paper_episodes"]:
         out["paper_share"] = episodes / out["paper_episodes"]
     if run.body == data.SINGLE_ACTUATOR_BODY:
-        out["best_by_type"] = {
-            t: sum(w.actuated_type == t for w in run.walkers) for t in ("hip", "knee", "ankle", "torso")
-        }
+        out["best_by_type"] = {t: sum(w.actuated_type == t for w in run.walkers) for t in paper.TABLE10_TYPES}
     if results is not None:
         n = len(run.walkers)  # a seed whose best did not complete is not converged
         half = [conv.keeps(r.nominal, r.run(r.walker.engine, conv.HALF)) for r in results]
