@@ -100,12 +100,17 @@ $(foreach r,$(CONVERGED_RUNS),$(eval $(call converged_run,$(r))))
 
 replicate-converged: $(addprefix replicate-,$(CONVERGED_RUNS))
 
-report-exp2_converged report-exp2_torso_pinned: report-%: build
+report-exp2_converged report-exp2_torso_pinned report-exp1b_active_converged: report-%: build
 	$(SETUP) && $(EVOLVE)/report --db $(CONVERGED)/$*.sqlite --out docs/replication/$* --workers 2
 
 report-exp1_converged: build
 	$(SETUP) && $(EVOLVE)/report --db $(CONVERGED)/exp1_converged.sqlite \
 	  --active-db $(CONVERGED)/exp1b_active_converged.sqlite --out docs/replication/exp1_converged --workers 2
+
+# The paper-vs-runs table of docs/replication/README.md, from each run's summary.json (run after a report-*).
+.PHONY: replication-table
+replication-table: build
+	$(SETUP) && $(EVOLVE)/replication_table --readme docs/replication/README.md --runs $(CONVERGED_RUNS)
 
 # The model-choice study (docs/replication/sensitivity.md): exp2 at reduced scale per setting in
 # configs/sensitivity/, local backend, resumable; then its tables.

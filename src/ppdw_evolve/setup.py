@@ -30,6 +30,7 @@ setup(
             "expect = ppdw_evolve.nodes.expect:main",
             "sensitivity = ppdw_evolve.nodes.sensitivity:main",
             "cluster_jobs = ppdw_evolve.nodes.cluster_jobs:main",
+            "replication_table = ppdw_evolve.nodes.replication_table:main",
         ],
     },
 )

@@ -114,6 +114,14 @@ def test_report_from_tiny_real_run(runs, tmp_path, capsys):
         summary["convergence"]["converged"] / 3 >= 0.6,
         summary["convergence"]["other_engine_keeps"] / 3 >= 0.5,
     ]
+    from ppdw_evolve.report import replication_table
+
+    row = replication_table.run_row("report", "report/report.md", replication_table.load_summary(out))
+    assert (
+        row[3]
+        == " / ".join(str(summary["best_by_type"][t]) for t in ("hip", "knee", "ankle", "torso")) + " of 3"
+    )
+    assert row[6].startswith(f"{summary['convergence']['converged']} of 3: ")
 
     with ResultsStore.open_readonly(runs["exp2"]) as store:
         bests = [store.best_individual(s) for s in store.seeds()]
