@@ -110,6 +110,8 @@ def test_report_from_tiny_real_run(runs, tmp_path, capsys):
     assert sum(summary["best_by_type"].values()) == summary["best_walkers"] == 3
     conv_rows = tables(md)["Convergence: time step and engine"]
     assert summary["convergence"]["converged"] == sum(r[-1] == "yes" for r in conv_rows)
+    assert summary["pinned_type"] is None  # an unpinned run: the torso goal is judged, met or not
+    assert summary["goals"][0]["met"] is (summary["best_by_type"]["torso"] / 3 >= 0.1)
     assert [g["met"] for g in summary["goals"]][2:] == [
         summary["convergence"]["converged"] / 3 >= 0.6,
         summary["convergence"]["other_engine_keeps"] / 3 >= 0.5,
@@ -286,5 +288,6 @@ def test_goals_apply_only_where_they_can_be_judged():
     assert met == [True, True, False, True]  # 10 % torso, 45 %, 50 % < 60 %, 70 %
     pinned = goals.goals(base | {"pinned_type": "torso"})
     assert pinned[0]["met"] is None  # a run that pins the torso cannot show that it emerges
+    assert goals.goals(base | {"pinned_type": ""})[0]["met"] is True  # the config's unset value
     unswept = goals.goals(base | {"convergence": None, "best_by_type": None})
     assert [g["met"] for g in unswept] == [None, True, None, None]

@@ -46,7 +46,7 @@ def summary(run: data.RunData, results: Sequence[conv.WalkerConvergence] | None)
         "best_walkers": len(run.walkers), "best_walkers_completed": len(plausible),
         "compliant_classes": classes,
         "free_suspension_share": None if not compliant else (classes["free"] + classes["suspension"]) / compliant,
-        "pinned_type": ga.actuated_type,
+        "pinned_type": ga.actuated_type or None,  # the config's unset value is ""
     }  # fmt: skip
     if out["paper_episodes"]:
         out["paper_share"] = episodes / out["paper_episodes"]
@@ -77,7 +77,7 @@ def goals(s: dict) -> list[dict]:
 
     by_type, n = s.get("best_by_type"), s["best_walkers"]
     add("torso-actuated best walkers (share of seeds)", None if not by_type or not n else by_type["torso"] / n,
-        TORSO_SEEDS_MIN, bool(by_type) and s["pinned_type"] is None)  # fmt: skip
+        TORSO_SEEDS_MIN, bool(by_type) and not s["pinned_type"])  # fmt: skip
     add("free + suspension (share of the best walkers' compliant joints)", s["free_suspension_share"],
         FREE_SUSPENSION_MIN, True)  # fmt: skip
     c = s.get("convergence")
