@@ -178,6 +178,14 @@ def test_report_from_tiny_real_run(runs, tmp_path, capsys):
     ts = t["Share of each actuated type per generation"]
     assert [r[:2] for r in ts] == [["0", "3"], ["1", "3"], ["2", "3"]]
     assert (out / "type_share.csv").read_text().count("\n") == 1 + 3 * 3 * 4
+    classes = t["Table 8's classes over the whole population per generation"]  # every genome, then the prior
+    assert [r[:2] for r in classes] == [
+        ["0", "18"],
+        ["1", "18"],
+        ["2", "18"],
+        ["random genome (decoder, exact)", "-"],
+    ]
+    assert all(int(r[2]) == sum(int(x) for x in r[3:6]) for r in classes[:-1])
     # Table 10: four types, seeds add up to the run's seeds; the paper's numbers beside.
     t10 = t["Table 10 and Fig. 12: single-actuator walkers by actuated joint"]
     assert [r[0] for r in t10] == ["hip", "knee", "ankle", "torso"]

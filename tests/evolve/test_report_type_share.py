@@ -36,8 +36,9 @@ def db(tmp_path_factory):
         for (seed, gen), pop in POPS.items():
             loci = np.array([random_loci(BODY, rng) for _ in pop])
             loci[:, SELECTOR] = [VALUE[t] for t, _ in pop]
-            results = [
-                {"fitness": -1.0 if end else 1.0, "distance_m": 0.5, "terminated": end} for _, end in pop
+            results = [  # a completed genome's fitness: 1 + its index; -1 otherwise
+                {"fitness": -1.0 if end else 1.0 + i, "distance_m": 0.5, "terminated": end}
+                for i, (_, end) in enumerate(pop)
             ]
             store.commit_generation(seed, gen, loci, results)
     return path
@@ -71,6 +72,10 @@ def test_counts_shares_and_endings_per_seed_and_generation(db):
     assert ended[0, t["torso"], e["stuck"]] == pytest.approx(1 / 3)
     assert ended[0, t["ankle"], e["unstable"]] == 1.0
     assert np.isnan(ended[2, t["torso"]]).all()  # no torso genome in generation 2
+    med, present = s.median_best()  # torso, hip, knee, ankle
+    assert med[0].tolist() == [0.5, -1.0, 1.0, -1.0] and present[0].tolist() == [2, 1, 2, 1]  # (2, -1), (-1, 3)
+    assert present[2].tolist() == [0, 1, 0, 1] and med[2, 1:].tolist()[::2] == [2.0, 4.0]
+    assert np.isnan(med[2, 0]) and np.isnan(med[2, 2])
     assert s.first_absent("torso") == {0: 2, 1: 1}
     assert s.first_absent("knee") == {0: 1, 1: None}
 
@@ -83,6 +88,8 @@ def test_section_writes_the_figure_csv_and_table(db, tmp_path):
     assert "| 0 | 2 | 38 % (33 %) | 12 % (0 %) | 38 % (67 %) | 12 % (0 %) |" in text
     assert "| 2 | 1 | 0 % (-) | 75 % (67 %) | 0 % (-) | 25 % (100 %) |" in text
     assert "in 2 of 2 seeds (median generation 1.5); per seed: 0: 2, 1: 1." in text
+    assert "| 0 | 0.50 (2) | -1.00 (1) | 1.00 (2) | -1.00 (1) |" in text  # median best fitness per type
+    assert "| 2 | - (0) | 2.00 (1) | - (0) | 4.00 (1) |" in text
     rows = list(csv.DictReader((tmp_path / "type_share.csv").open()))
     assert len(rows) == 5 * 4
     first = rows[0]

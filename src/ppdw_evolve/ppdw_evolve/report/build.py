@@ -14,8 +14,8 @@ from pathlib import Path
 
 from ppdw_sim.engines import other_engine
 
-from ppdw_evolve.report import convergence as conv
 from ppdw_evolve.report import (
+    class_share,
     damper_check,
     data,
     exp2,
@@ -27,6 +27,7 @@ from ppdw_evolve.report import (
     trials,
     type_share,
 )
+from ppdw_evolve.report import convergence as conv
 from ppdw_evolve.report import figures as figs
 from ppdw_evolve.report import markdown as md
 from ppdw_evolve.report.robustness import (
@@ -308,7 +309,8 @@ def build_report(
         + passive_swing.hip_section(run)
     )
     lines += damper_check.section(run)
-    lines += _table10(run, out) + type_share.section(run, out) + _pictures(run, out, opt.render)
+    lines += _table10(run, out) + type_share.section(run, out) + class_share.section(run)
+    lines += _pictures(run, out, opt.render)
     results = None
     if rep is not None:
         conv_lines, results = _convergence(run, out, rep, opt)

@@ -89,16 +89,11 @@ def goals(s: dict) -> list[dict]:
     return rows
 
 
-def pct(x: float | None) -> str:
-    """A share as a whole percentage ('45 %'); '-' for None."""
-    return "-" if x is None else f"{100 * x:.0f} %"
-
-
 def section(s: dict) -> list[str]:
     """Markdown lines: the summary and the goals, met or not."""
     share = s.get("paper_share")
     scale = f"{s['episodes']:,} genomes evaluated" + (
-        f" ({pct(share)} of the paper's {s['paper_episodes']:,})" if share else ""
+        f" ({md.pct(share)} of the paper's {s['paper_episodes']:,})" if share else ""
     )
     lines = ["## Summary: this run against the paper and the replication goals", "",
              f"- scale: {s['seeds']} seeds x generations {'/'.join(map(str, s['generations_committed']))} x "
@@ -113,7 +108,7 @@ def section(s: dict) -> list[str]:
         lines.append(f"- convergence: {c['converged']} of {c['walkers']} converged; dt/2 keeps 70-143 % for "
                      f"{c['dt_half_keeps']}, the other engine for {c['other_engine_keeps']}")  # fmt: skip
     head = ["goal (issue 24)", "target", "this run", "met"]
-    rows = [[g["goal"], f">= {pct(g['target'])}", pct(g["value"]),
+    rows = [[g["goal"], f">= {md.pct(g['target'])}", md.pct(g["value"]),
              "does not apply" if g["met"] is None else "yes" if g["met"] else "no"] for g in s["goals"]]  # fmt: skip
     return lines + ["", md.table(head, rows), "", "Machine-readable: [summary.json](summary.json).", ""]
 

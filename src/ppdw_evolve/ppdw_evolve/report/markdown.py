@@ -27,6 +27,11 @@ def fmt(x: float | int | None, digits: int = 2) -> str:
     return f"{x:.{digits}f}"
 
 
+def pct(x: float | None) -> str:
+    """A share as a whole percentage ('45 %'); '-' for None or NaN."""
+    return "-" if x is None or x != x else f"{100 * x:.0f} %"
+
+
 def sci(x: float) -> str:
     """A coefficient in compact scientific notation (e.g. 3.2e+02)."""
     return f"{x:.2g}" if 0.1 <= abs(x) < 1000 else f"{x:.1e}"

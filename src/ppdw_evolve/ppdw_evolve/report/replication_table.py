@@ -21,9 +21,9 @@ END = "<!-- paper-vs-runs: end -->"
 
 HEADERS = (
     "run", "scale (share of the paper's episodes)", "physics", "best walkers by actuated type: hip / knee / ankle / torso",
-    f"torso seeds (goal >= {goals.pct(goals.TORSO_SEEDS_MIN)})",
-    f"free + suspension (goal >= {goals.pct(goals.FREE_SUSPENSION_MIN)})",
-    f"converged (goal >= {goals.pct(goals.CONVERGED_MIN)})", f"other engine keeps (goal >= {goals.pct(goals.TRANSFER_MIN)})",
+    f"torso seeds (goal >= {md.pct(goals.TORSO_SEEDS_MIN)})",
+    f"free + suspension (goal >= {md.pct(goals.FREE_SUSPENSION_MIN)})",
+    f"converged (goal >= {md.pct(goals.CONVERGED_MIN)})", f"other engine keeps (goal >= {md.pct(goals.TRANSFER_MIN)})",
     "best walkers' distance (m): nominal / dt/10",
 )  # fmt: skip
 GOAL_COLUMNS = (
@@ -49,10 +49,10 @@ def paper_rows() -> list[list[str]]:
     t6 = [row[1] for row in paper.TABLE6]
     nr = "not reported"
     return [
-        ["paper exp2 (section 4)", _scale(paper.EXP2_SCALE), "ODE, dt 0.01 s", f"{types} of 100", goals.pct(torso),
+        ["paper exp2 (section 4)", _scale(paper.EXP2_SCALE), "ODE, dt 0.01 s", f"{types} of 100", md.pct(torso),
          nr, nr, nr, f"Table 10, per type: {t10}"],
         ["paper exp1 (section 3)", _scale(paper.EXP1_SCALE), "ODE, dt 0.01 s", "-", "-",
-         f"{goals.pct(free_susp)} (Table 8, best 9)", nr, nr, f"{min(t6):g}-{max(t6):g} (Table 6, best 9 of 30)"],
+         f"{md.pct(free_susp)} (Table 8, best 9)", nr, nr, f"{min(t6):g}-{max(t6):g} (Table 6, best 9 of 30)"],
     ]  # fmt: skip
 
 
@@ -66,7 +66,7 @@ def _goal(s: dict, text: str) -> str:
     if g is None or g["value"] is None:
         return "-"
     verdict = "does not apply" if g["met"] is None else "met" if g["met"] else "**not met**"
-    return f"{goals.pct(g['value'])} ({verdict})"
+    return f"{md.pct(g['value'])} ({verdict})"
 
 
 def run_row(name: str, link: str, s: dict | None, missing: str = "no report yet") -> list[str]:
@@ -76,7 +76,7 @@ def run_row(name: str, link: str, s: dict | None, missing: str = "no report yet"
     share = s.get("paper_share")
     gens = "/".join(map(str, s["generations_committed"]))
     scale = f"{s['seeds']} x {gens} x {s['population']} = {s['episodes']:,}" + (
-        f" ({goals.pct(share)})" if share else ""
+        f" ({md.pct(share)})" if share else ""
     )
     by_type = s.get("best_by_type")
     types = (

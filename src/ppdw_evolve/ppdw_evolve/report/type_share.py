@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import json
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -46,6 +47,8 @@ class TypeShares:
     """(seeds, generations, types, ends): of those, how many ended each way (:data:`ENDS`)."""
     committed: np.ndarray
     """(seeds, generations) bool: the generation is committed for that seed."""
+    best: np.ndarray
+    """(seeds, generations, types): the best fitness (m) of that type's genomes; NaN where it had none."""
 
     @property
     def generations(self) -> int:
@@ -70,6 +73,14 @@ class TypeShares:
         n = ends.sum(axis=2, keepdims=True)
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(n > 0, ends / np.maximum(n, 1), np.nan)
+
+    def median_best(self) -> tuple[np.ndarray, np.ndarray]:
+        """(generations, types): the median over seeds of each type's best fitness (NaN: no seed had the
+        type), and how many seeds had the type."""
+        present = np.isfinite(self.best)
+        with np.errstate(invalid="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns: NaN, as documented
+            return np.nanmedian(self.best, axis=0), present.sum(axis=0)
 
     def first_absent(self, kind: str) -> dict[int, int | None]:
         """Per seed: the first committed generation with no genome of ``kind`` (None: always present)."""
@@ -101,16 +112,21 @@ def read_type_shares(path: str | Path) -> TypeShares:
         counts = np.zeros((len(seeds), n_gen, len(TYPES)), dtype=np.int64)
         ends = np.zeros((len(seeds), n_gen, len(TYPES), len(ENDS)), dtype=np.int64)
         committed = np.zeros((len(seeds), n_gen), dtype=bool)
+        best = np.full((len(seeds), n_gen, len(TYPES)), np.nan)
         row_of = {s: i for i, s in enumerate(seeds)}
-        for seed, gen, _idx, loci, terminated in store.individual_columns(("loci", "terminated")):
+        for seed, gen, _idx, loci, terminated, fitness in store.individual_columns(
+            ("loci", "terminated", "fitness")
+        ):
             i, t = row_of[seed], TYPES.index(type_of_loci(json.loads(loci), selector))
             end = "completed" if terminated is None else str(terminated)
             if end not in ENDS:
                 raise data.ReportError(f"{path}: seed {seed} generation {gen}: unknown termination {end!r}")
             counts[i, gen, t] += 1
+            if fitness is not None and not best[i, gen, t] >= fitness:
+                best[i, gen, t] = fitness
             ends[i, gen, t, ENDS.index(end)] += 1
             committed[i, gen] = True
-    return TypeShares(seeds, counts, ends, committed)
+    return TypeShares(seeds, counts, ends, committed, best)
 
 
 def write_csv(shares: TypeShares, path: Path) -> Path:
@@ -128,10 +144,6 @@ def write_csv(shares: TypeShares, path: Path) -> Path:
     return path
 
 
-def _pct(x: float) -> str:
-    return "-" if not np.isfinite(x) else f"{100 * x:.0f} %"
-
-
 def section(run: data.RunData, out: Path) -> list[str]:
     """The report's section: figure, a table at milestone generations and when the torso type vanished."""
     head = ["## Share of each actuated type per generation", ""]
@@ -146,8 +158,11 @@ def section(run: data.RunData, out: Path) -> list[str]:
     gens = [g for g in MILESTONES if g < shares.generations] + [shares.generations - 1]
     rows = []
     for g in sorted(set(gens)):
-        cells = [f"{_pct(mean[g, t])} ({_pct(ended[g, t, 0])})" for t in range(len(TYPES))]
+        cells = [f"{md.pct(mean[g, t])} ({md.pct(ended[g, t, 0])})" for t in range(len(TYPES))]
         rows.append([g, int(shares.committed[:, g].sum()), *cells])
+    med, present = shares.median_best()
+    best_rows = [[g, *(f"{md.fmt(float(med[g, t])) if present[g, t] else '-'} ({int(present[g, t])})" for t in range(len(TYPES)))]
+                 for g in sorted(set(gens))]  # fmt: skip
     gone = shares.first_absent("torso")
     lost = sorted(g for g in gone.values() if g is not None)
     median = f"{np.median(lost):g}" if lost else "-"
@@ -162,4 +177,8 @@ def section(run: data.RunData, out: Path) -> list[str]:
         f"Torso genomes vanish from the population (first generation without one) in {len(lost)} of "
         f"{len(shares.seeds)} seeds (median generation {median}); per seed: "
         + ", ".join(f"{s}: {'-' if g is None else g}" for s, g in gone.items()) + ".", "",
+        "Each type's best genome per seed and generation, by the fitness the GA selected on (-1: none of the "
+        "type's genomes completed; a robust run's fitness is its worst world): the median over the seeds that "
+        "had the type (in brackets). A type whose median best stays below the others' is what selection removes.",
+        "", md.table(["generation", *[f"{t}: median best fitness (m) (seeds)" for t in TYPES]], best_rows), "",
     ]  # fmt: skip
