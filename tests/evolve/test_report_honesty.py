@@ -113,45 +113,26 @@ def test_sensitivity_prints_the_decoders_fixed_share_and_the_sampled_one():
     )
 
 
-def _biped_walker(seed, fitness, knee_actuated, knee_elasticity=0.0, knee_viscosity=0.0):
-    """A biped whose knee is an oscillator or compliant (loci 0, 0: Ce = Cv = 10, Table 8 "fixed";
-    0.3, -1: Ce 79, Cv 0.01, "suspension")."""
-    exact = {"knee.actuated": 1.0 if knee_actuated else -1.0, "upper_hip.actuated": 1.0,
-             "knee.elasticity": knee_elasticity, "knee.viscosity": knee_viscosity}  # fmt: skip
-    loci = named_loci("biped", exact=exact, suffix={"actuated": -1.0})
+def _biped_walker(seed, fitness, knee_actuated):
+    loci = named_loci("biped", exact={"knee.actuated": 1.0 if knee_actuated else -1.0, "upper_hip.actuated": 1.0},
+                      suffix={"actuated": -1.0})  # fmt: skip
     spec = decode("biped", loci)
     assert ("knee" in compliant_sets(spec)) == (not knee_actuated)
     result = {"fitness": fitness, "distance_m": fitness, "sim_time_s": 0.3, "terminated": None}
     return Walker(seed, 0, 0, loci, result, spec)
 
 
-def test_figs67_compliant_walker_is_one_whose_knee_is_compliant_and_can_swing(tmp_path):
-    knee_driven, knee_fixed, knee_swinging = (
+def test_figs67_compliant_walker_is_one_whose_knee_is_compliant(tmp_path):
+    knee_driven, knee_free = (
         _biped_walker(0, 5.0, knee_actuated=True),
-        _biped_walker(1, 3.0, knee_actuated=False),  # Ce = Cv = 10: fixed
-        _biped_walker(2, 2.0, knee_actuated=False, knee_elasticity=0.3, knee_viscosity=-1.0),  # suspension
+        _biped_walker(1, 2.0, knee_actuated=False),
     )
-    knee = compliant_sets(knee_fixed.spec)["knee"]
-    assert classify_compliance(knee.elasticity, knee.viscosity) == "fixed"
-    assert best_compliant_knee([knee_driven, knee_fixed, knee_swinging]) == (knee_swinging, "swinging")
-    assert best_compliant_knee([knee_driven, knee_fixed]) == (knee_fixed, "fixed")
-    assert best_compliant_knee([knee_driven]) == (knee_driven, "oscillator")
-    assert best_compliant_knee([]) == (None, "none")
+    assert best_compliant_knee([knee_driven, knee_free]) == (knee_free, True)
+    assert best_compliant_knee([knee_driven]) == (knee_driven, False)
     config = config_from_dict({"name": "figs67", "body": "biped", "duration_s": 0.3})
-    run = RunData(
-        "x.sqlite", {"config_name": "figs67"}, config, [0, 1, 2], {}, [knee_driven, knee_fixed, knee_swinging]
-    )
+    run = RunData("x.sqlite", {"config_name": "figs67"}, config, [0, 1], {}, [knee_driven, knee_free])
     text = "\n".join(figs67.section(run, None, tmp_path))
-    assert (
-        "compliant walker: seed 2 " in text
-        and "is the best walker whose knee is compliant and free or" in text
-    )
-    run.walkers = [knee_driven, knee_fixed]
-    text = "\n".join(figs67.section(run, None, tmp_path))
-    assert (
-        "**No walker of this run has a knee that can swing**" in text
-        and "(seed 1) has the best compliant" in text
-    )
+    assert "compliant walker: seed 1 " in text and "is the best walker whose knee is compliant" in text
     run.walkers = [knee_driven]
     text = "\n".join(figs67.section(run, None, tmp_path))
     assert "**No walker of this run has a compliant knee**" in text and "(seed 0) drives its knee" in text

@@ -324,28 +324,12 @@ def best_compliant(walkers: Sequence[Walker]) -> Walker | None:
 KNEE_SET = "knee"
 
 
-def best_compliant_knee(walkers: Sequence[Walker]) -> tuple[Walker | None, str]:
-    """Figs. 6-7's compliant walker and how its knee is held (the paper's compliant walker has a
-    passive knee that swings, with a 2 Hz component):
-
-    - "swinging": the best (non-exploit first) walker whose knee is compliant and free or suspension
-      (Table 8), so it can swing;
-    - "fixed": none has such a knee; the best one whose knee is compliant but Table 8 "fixed" (its
-      spring or damper holds it nearly rigid);
-    - "oscillator": no compliant knee; the best walker with any compliant joint (its knee is driven,
-      so its knee spectrum says nothing about passive knee swing);
-    - "none": no walker has a compliant joint (the walker is None).
-    """
-    knees = [w for w in walkers if KNEE_SET in w.compliant_sets]
-    swinging = [
-        w for w in knees
-        if classify_compliance(w.compliant_sets[KNEE_SET].elasticity, w.compliant_sets[KNEE_SET].viscosity) != "fixed"
-    ]  # fmt: skip
-    for kind, pool in (("swinging", swinging), ("fixed", knees)):
-        if pool:
-            return _best(pool), kind
-    best = best_compliant(walkers)
-    return best, "oscillator" if best is not None else "none"
+def best_compliant_knee(walkers: Sequence[Walker]) -> tuple[Walker | None, bool]:
+    """Figs. 6-7's compliant walker: the best (non-exploit first) walker whose knee is compliant, and True;
+    if none has a compliant knee, the best walker with any compliant joint, and False (its knee is an
+    oscillator, so its knee spectrum says nothing about passive knee swing)."""
+    knee = _best([w for w in walkers if KNEE_SET in w.compliant_sets])
+    return (knee, True) if knee is not None else (best_compliant(walkers), False)
 
 
 def best_active(walkers: Sequence[Walker]) -> Walker | None:

@@ -1,10 +1,9 @@
 """Figs. 6 and 7 (section 3.3): hip and knee angles and their spectra of the compliant walker and the
 active-only walker, with a table of each joint's swing, dominant frequency and 2 Hz amplitude.
 
-The compliant walker is the best one whose knee is compliant and can swing (free or suspension in
-Table 8), as the paper's is; failing that, the best one with a compliant but "fixed" knee, and failing
-that the best walker with any compliant joint. The caption says which (data.best_compliant_knee),
-since only the first can show the paper's passive knee swing.
+The compliant walker is the best one whose knee is compliant (the paper's is); when no walker has a
+compliant knee the best walker with any compliant joint is shown and the caption says its knee is an
+oscillator, so its knee spectrum cannot show passive knee swing.
 """
 
 from __future__ import annotations
@@ -32,7 +31,7 @@ def section(run: data.RunData, active_run: data.RunData | None, out: Path) -> li
     head = ["## Figs. 6 and 7: hip and knee angles and their spectra", ""]
     if not run.walkers or not plotted_joints(run.walkers[0].spec):
         return head + [f"Not applicable: the `{run.body}` body has no hip/knee joint.", ""]
-    compliant, knee = data.best_compliant_knee(run.walkers)
+    compliant, knee_compliant = data.best_compliant_knee(run.walkers)
     pairs = [("compliant walker", compliant, run)]
     active_src = active_run if active_run is not None else run
     pairs.append(("active-only walker", data.best_active(active_src.walkers), active_src))
@@ -73,17 +72,10 @@ def section(run: data.RunData, active_run: data.RunData | None, out: Path) -> li
     ]
     if compliant is None:
         caption = "No walker of this run has a compliant joint."
-    elif knee == "swinging":
+    elif knee_compliant:
         caption = (
-            f"The compliant walker (seed {compliant.seed}) is the best walker whose knee is compliant and "
-            "free or suspension (Table 8), as the paper's is, so its knee moves only as the body and ground "
-            "move it."
-        )
-    elif knee == "fixed":
-        caption = (
-            f"**No walker of this run has a knee that can swing**: the compliant walker shown (seed "
-            f"{compliant.seed}) has the best compliant knee, but Table 8 calls it fixed (Ce > 100 or Cv >= 10), "
-            "so its spring or damper holds it nearly rigid and its knee spectrum is not the paper's passive knee."
+            f"The compliant walker (seed {compliant.seed}) is the best walker whose knee is compliant, as "
+            "the paper's is, so its knee moves only as the body and ground move it."
         )
     else:
         caption = (
