@@ -129,6 +129,14 @@ def test_figs67_compliant_walker_is_one_whose_knee_is_compliant(tmp_path):
     )
     assert best_compliant_knee([knee_driven, knee_free]) == (knee_free, True)
     assert best_compliant_knee([knee_driven]) == (knee_driven, False)
+    # a robust run: the best worst-case fitness can belong to a walker whose nominal episode crawled
+    slow = _biped_walker(3, 2.0, knee_actuated=False)
+    slow.result = slow.result | {"sim_time_s": 6.0}  # 2 m in 6 s: completed, plausible
+    crawled = _biped_walker(2, 9.0, knee_actuated=False)
+    crawled.result = crawled.result | {"terminated": "crawled", "sim_time_s": 6.0}
+    assert slow.plausible_walker and not crawled.plausible_walker
+    assert best_compliant_knee([knee_driven, slow, crawled]) == (slow, True)
+    assert best_compliant_knee([knee_driven, crawled]) == (crawled, True)  # none completed: the best of them
     config = config_from_dict({"name": "figs67", "body": "biped", "duration_s": 0.3})
     run = RunData("x.sqlite", {"config_name": "figs67"}, config, [0, 1], {}, [knee_driven, knee_free])
     text = "\n".join(figs67.section(run, None, tmp_path))

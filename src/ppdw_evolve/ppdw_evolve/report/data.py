@@ -325,10 +325,12 @@ KNEE_SET = "knee"
 
 
 def best_compliant_knee(walkers: Sequence[Walker]) -> tuple[Walker | None, bool]:
-    """Figs. 6-7's compliant walker: the best (non-exploit first) walker whose knee is compliant, and True;
+    """Figs. 6-7's compliant walker: the best walker whose knee is compliant (one whose nominal episode
+    completed and is no exploit, if there is one: a robust run's fitness is its worst world), and True;
     if none has a compliant knee, the best walker with any compliant joint, and False (its knee is an
     oscillator, so its knee spectrum says nothing about passive knee swing)."""
-    knee = _best([w for w in walkers if KNEE_SET in w.compliant_sets])
+    knees = [w for w in walkers if KNEE_SET in w.compliant_sets]
+    knee = _best([w for w in knees if w.plausible_walker] or knees)  # the figures re-run its nominal episode
     return (knee, True) if knee is not None else (best_compliant(walkers), False)
 
 
