@@ -35,8 +35,8 @@ def class_counts(body: str, genomes: Iterable[Sequence[float]]) -> Counter:
 
 
 def read_class_counts(path: str | Path) -> dict[int, tuple[int, Counter]]:
-    """Generation -> (genomes, class counts) at the milestone generations that every seed or any seed
-    committed (the run's last committed generation included)."""
+    """Generation -> (genomes, class counts) at the milestone generations up to the last one any seed
+    committed, and at that last one (a generation counts the seeds that committed it)."""
     with ResultsStore.open_readonly(path) as store:
         body = store.run_info()["body"]
         last = max((len(store.generation_rows(s)) - 1 for s in store.seeds()), default=-1)

@@ -26,6 +26,12 @@ CONVERGED_MIN = 0.60
 """Goal: at least this share of the best walkers converged."""
 TRANSFER_MIN = 0.50
 """Goal: at least this share of the best walkers keep 70-143 % of their distance in the other engine."""
+TORSO_GOAL = "torso-actuated best walkers (share of seeds)"
+FREE_SUSPENSION_GOAL = "free + suspension (share of the best walkers' compliant joints)"
+CONVERGED_GOAL = "best walkers converged (dt/2 and the other engine keep 70-143 %)"
+TRANSFER_GOAL = "best walkers that transfer (the other engine keeps 70-143 %)"
+GOALS = (TORSO_GOAL, FREE_SUSPENSION_GOAL, CONVERGED_GOAL, TRANSFER_GOAL)
+"""Each goal's text, as summary.json and the report name it, in the order goals() lists them."""
 FINEST = conv.DT_FACTORS[-1]
 """The finest time step of the sweep (dt/10): its distance is the nearest to the walk's own."""
 
@@ -76,15 +82,15 @@ def goals(s: dict) -> list[dict]:
         rows.append({"goal": text, "value": value, "target": target, "met": met})
 
     by_type, n = s.get("best_by_type"), s["best_walkers"]
-    add("torso-actuated best walkers (share of seeds)", None if not by_type or not n else by_type["torso"] / n,
+    add(TORSO_GOAL, None if not by_type or not n else by_type["torso"] / n,
         TORSO_SEEDS_MIN, bool(by_type) and not s["pinned_type"])  # fmt: skip
-    add("free + suspension (share of the best walkers' compliant joints)", s["free_suspension_share"],
+    add(FREE_SUSPENSION_GOAL, s["free_suspension_share"],
         FREE_SUSPENSION_MIN, True)  # fmt: skip
     c = s.get("convergence")
     m = c["walkers"] if c else 0
-    add("best walkers converged (dt/2 and the other engine keep 70-143 %)", c["converged"] / m if m else None,
+    add(CONVERGED_GOAL, c["converged"] / m if m else None,
         CONVERGED_MIN, bool(c))  # fmt: skip
-    add("best walkers that transfer (the other engine keeps 70-143 %)", c["other_engine_keeps"] / m if m else None,
+    add(TRANSFER_GOAL, c["other_engine_keeps"] / m if m else None,
         TRANSFER_MIN, bool(c))  # fmt: skip
     return rows
 

@@ -26,13 +26,6 @@ HEADERS = (
     f"converged (goal >= {md.pct(goals.CONVERGED_MIN)})", f"other engine keeps (goal >= {md.pct(goals.TRANSFER_MIN)})",
     "best walkers' distance (m): nominal / dt/10",
 )  # fmt: skip
-GOAL_COLUMNS = (
-    "torso-actuated best walkers (share of seeds)",
-    "free + suspension (share of the best walkers' compliant joints)",
-    "best walkers converged (dt/2 and the other engine keep 70-143 %)",
-    "best walkers that transfer (the other engine keeps 70-143 %)",
-)
-"""The goals (report/goals.goals texts) in the table's column order."""
 
 
 def _scale(s: paper.Scale) -> str:
@@ -91,8 +84,8 @@ def run_row(name: str, link: str, s: dict | None, missing: str = "no report yet"
     converged = f"{c['converged']} of {c['walkers']}: " if c else ""
     transfer = f"{c['other_engine_keeps']} of {c['walkers']}: " if c else ""
     return [f"[{name}]({link})", scale, f"{s['engine']}, dt {s['timestep_s']:g} s", types,
-            _goal(s, GOAL_COLUMNS[0]), _goal(s, GOAL_COLUMNS[1]), converged + _goal(s, GOAL_COLUMNS[2]),
-            transfer + _goal(s, GOAL_COLUMNS[3]), distance]  # fmt: skip
+            _goal(s, goals.TORSO_GOAL), _goal(s, goals.FREE_SUSPENSION_GOAL),
+            converged + _goal(s, goals.CONVERGED_GOAL), transfer + _goal(s, goals.TRANSFER_GOAL), distance]  # fmt: skip
 
 
 def load_summary(run_dir: Path) -> dict | None:
