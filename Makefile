@@ -88,7 +88,9 @@ replicate: replicate-exp2
 CONVERGED := results/converged
 CONVERGED_WORKERS ?= 2
 CONVERGED_RUNS := exp2_converged exp2_torso_pinned exp1_converged exp1b_active_converged
-.PHONY: replicate-converged $(addprefix replicate-,$(CONVERGED_RUNS)) $(addprefix report-,$(CONVERGED_RUNS))
+# exp2_converged's early generations without the stuck rule (docs/replication/README.md):
+ABLATION_RUNS := exp2_no_stuck
+.PHONY: replicate-converged $(addprefix replicate-,$(CONVERGED_RUNS) $(ABLATION_RUNS)) $(addprefix report-,$(CONVERGED_RUNS) $(ABLATION_RUNS))
 
 define converged_run
 replicate-$(1): build
@@ -96,11 +98,11 @@ replicate-$(1): build
 	  -p backend:=local -p workers:=$(CONVERGED_WORKERS) -p db:=$(CONVERGED)/$(1).sqlite -p export_dir:=$(CONVERGED)/$(1)_best \
 	  $$(if $$(wildcard $(CONVERGED)/$(1).sqlite),-p resume:=true)
 endef
-$(foreach r,$(CONVERGED_RUNS),$(eval $(call converged_run,$(r))))
+$(foreach r,$(CONVERGED_RUNS) $(ABLATION_RUNS),$(eval $(call converged_run,$(r))))
 
 replicate-converged: $(addprefix replicate-,$(CONVERGED_RUNS))
 
-report-exp2_converged report-exp2_torso_pinned report-exp1b_active_converged: report-%: build
+report-exp2_converged report-exp2_torso_pinned report-exp1b_active_converged report-exp2_no_stuck: report-%: build
 	$(SETUP) && $(EVOLVE)/report --db $(CONVERGED)/$*.sqlite --out docs/replication/$* --workers 2
 
 report-exp1_converged: build

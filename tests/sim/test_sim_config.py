@@ -232,3 +232,19 @@ def test_converged_replications_change_only_the_physics_and_the_budget(name):
     p = c.perturbations
     assert p is not None and p.ranges["timestep_scale"][0] == 0.5 and p.ranges["timestep_scale"][1] == 1.0
     assert "other" in p.engines and p.conditions >= len(p.engines)  # some condition runs in pybullet
+
+
+def test_the_stuck_ablation_is_exp2_converged_without_the_stuck_rule_on_its_first_seeds_and_generations():
+    """configs/replicate_exp2_no_stuck.yaml: a paired comparison with exp2_converged's seeds 0-9
+    needs every other setting equal."""
+    ablation = load_config(REPO / "configs" / "replicate_exp2_no_stuck.yaml").to_dict()
+    base = load_config(REPO / "configs" / "replicate_exp2_converged.yaml").to_dict()
+    assert ablation["termination"]["stuck_distance_m"] == 0.0 < base["termination"]["stuck_distance_m"]
+    assert (ablation["ga"]["seeds"], ablation["ga"]["generations"]) == (10, 15)
+    for d in (ablation, base):
+        for key in ("name", "description", "source_path"):
+            d.pop(key)
+        d["termination"].pop("stuck_distance_m")
+        d["ga"].pop("seeds")
+        d["ga"].pop("generations")
+    assert ablation == base
