@@ -88,8 +88,9 @@ replicate: replicate-exp2
 CONVERGED := results/converged
 CONVERGED_WORKERS ?= 2
 CONVERGED_RUNS := exp2_converged exp2_torso_pinned exp1_converged exp1b_active_converged
-# exp2_converged's early generations without the stuck rule (docs/replication/README.md):
-ABLATION_RUNS := exp2_no_stuck
+# exp2_converged's early generations without the stuck rule, and with it over the whole episode
+# (docs/replication/README.md):
+ABLATION_RUNS := exp2_no_stuck exp2_stuck_episode
 .PHONY: replicate-converged $(addprefix replicate-,$(CONVERGED_RUNS) $(ABLATION_RUNS)) $(addprefix report-,$(CONVERGED_RUNS) $(ABLATION_RUNS))
 
 define converged_run
@@ -102,7 +103,7 @@ $(foreach r,$(CONVERGED_RUNS) $(ABLATION_RUNS),$(eval $(call converged_run,$(r))
 
 replicate-converged: $(addprefix replicate-,$(CONVERGED_RUNS))
 
-report-exp2_converged report-exp2_torso_pinned report-exp1b_active_converged report-exp2_no_stuck: report-%: build
+report-exp2_converged report-exp2_torso_pinned report-exp1b_active_converged $(addprefix report-,$(ABLATION_RUNS)): report-%: build
 	$(SETUP) && $(EVOLVE)/report --db $(CONVERGED)/$*.sqlite --out docs/replication/$* --workers 2
 
 report-exp1_converged: build

@@ -11,7 +11,14 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-RUNS = ("exp2_converged", "exp2_torso_pinned", "exp1_converged", "exp1b_active_converged", "exp2_no_stuck")
+RUNS = (
+    "exp2_converged",
+    "exp2_torso_pinned",
+    "exp1_converged",
+    "exp1b_active_converged",
+    "exp2_no_stuck",
+    "exp2_stuck_episode",
+)
 
 
 def dry_run(target: str, results: Path) -> list[str]:

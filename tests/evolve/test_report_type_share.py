@@ -73,7 +73,12 @@ def test_counts_shares_and_endings_per_seed_and_generation(db):
     assert ended[0, t["ankle"], e["unstable"]] == 1.0
     assert np.isnan(ended[2, t["torso"]]).all()  # no torso genome in generation 2
     med, present = s.median_best()  # torso, hip, knee, ankle
-    assert med[0].tolist() == [0.5, -1.0, 1.0, -1.0] and present[0].tolist() == [2, 1, 2, 1]  # (2, -1), (-1, 3)
+    assert med[0].tolist() == [0.5, -1.0, 1.0, -1.0] and present[0].tolist() == [
+        2,
+        1,
+        2,
+        1,
+    ]  # (2, -1), (-1, 3)
     assert present[2].tolist() == [0, 1, 0, 1] and med[2, 1:].tolist()[::2] == [2.0, 4.0]
     assert np.isnan(med[2, 0]) and np.isnan(med[2, 2])
     assert s.first_absent("torso") == {0: 2, 1: 1}

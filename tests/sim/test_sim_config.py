@@ -234,17 +234,25 @@ def test_converged_replications_change_only_the_physics_and_the_budget(name):
     assert "other" in p.engines and p.conditions >= len(p.engines)  # some condition runs in pybullet
 
 
-def test_the_stuck_ablation_is_exp2_converged_without_the_stuck_rule_on_its_first_seeds_and_generations():
-    """configs/replicate_exp2_no_stuck.yaml: a paired comparison with exp2_converged's seeds 0-9
-    needs every other setting equal."""
-    ablation = load_config(REPO / "configs" / "replicate_exp2_no_stuck.yaml").to_dict()
+@pytest.mark.parametrize(
+    "name, stuck", [("replicate_exp2_no_stuck", (0.0, 1.0)), ("replicate_exp2_stuck_episode", (0.005, 6.0))]
+)
+def test_the_stuck_ablations_are_exp2_converged_on_its_first_seeds_and_generations(name, stuck):
+    """configs/replicate_exp2_no_stuck.yaml (no stuck rule) and replicate_exp2_stuck_episode.yaml (one
+    window, the whole episode): a paired comparison with exp2_converged's seeds 0-9 needs every other
+    setting equal."""
+    ablation = load_config(REPO / "configs" / f"{name}.yaml").to_dict()
     base = load_config(REPO / "configs" / "replicate_exp2_converged.yaml").to_dict()
-    assert ablation["termination"]["stuck_distance_m"] == 0.0 < base["termination"]["stuck_distance_m"]
+    t = ablation["termination"]
+    assert (t["stuck_distance_m"], t["stuck_window_s"]) == stuck != (0.005, 1.0)
+    assert (base["termination"]["stuck_distance_m"], base["termination"]["stuck_window_s"]) == (0.005, 1.0)
+    assert ablation["duration_s"] == base["duration_s"] == 6.0
     assert (ablation["ga"]["seeds"], ablation["ga"]["generations"]) == (10, 15)
     for d in (ablation, base):
         for key in ("name", "description", "source_path"):
             d.pop(key)
-        d["termination"].pop("stuck_distance_m")
+        for key in ("stuck_distance_m", "stuck_window_s"):
+            d["termination"].pop(key)
         d["ga"].pop("seeds")
         d["ga"].pop("generations")
     assert ablation == base
