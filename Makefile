@@ -88,9 +88,8 @@ replicate: replicate-exp2
 CONVERGED := results/converged
 CONVERGED_WORKERS ?= 2
 CONVERGED_RUNS := exp2_converged exp2_torso_pinned exp1_converged exp1b_active_converged
-# exp2_converged's early generations without the stuck rule, and with it over the whole episode
-# (docs/replication/README.md):
-ABLATION_RUNS := exp2_no_stuck exp2_stuck_episode
+# exp2's early generations without the stuck rule (docs/replication/README.md):
+ABLATION_RUNS := exp2_no_stuck
 .PHONY: replicate-converged $(addprefix replicate-,$(CONVERGED_RUNS) $(ABLATION_RUNS)) $(addprefix report-,$(CONVERGED_RUNS) $(ABLATION_RUNS))
 
 define converged_run

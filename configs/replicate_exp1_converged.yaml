@@ -33,8 +33,10 @@ physics:
 termination:
   fall_height_ratio: 0.1  # "drops 90% below the initial height" (docs/replication/sensitivity.md)
   crawl_contact: true  # ... and no crawling: a trunk link touching the ground ends the episode
-  stuck_distance_m: 0.005
-  stuck_window_s: 1.0
+  stuck_distance_m: 0.005  # paper section 2.2 (ii)(2): "If the position of the foot does not move more than 0.005 [m]"
+  stuck_window_s: 10.0    # it names no window: one window, the whole episode (stuck only if no foot ever moves 5 mm).
+  # The paper-mode configs read it per 1 s window; in exp2 that ended 16-18 % of the torso genomes' episodes and removed
+  # the type from 21 of 30 seeds by generation ~10, while without the rule the torso share rose (docs/replication/README.md).
 ga:
   seeds: 30         # issue 24: the paper's 30 seeds, 150,000 genomes (30 x 100 x 50)
   generations: 100

@@ -4,9 +4,10 @@
 # sways, no foot moves 5 mm in a 1 s window) against at most 1 % of the other types', and a stuck
 # episode scores -1 like a fall. The rule is the paper's (section 2.2 (ii)(2): "If the position of
 # the foot does not move more than 0.005 [m], the individual is terminated and acquires -1.0 [m]"),
-# but the paper gives no window: the 1 s window is our reading. This run takes the rule away to
-# measure what it does; configs/replicate_exp2_stuck_episode.yaml reads it over the whole episode.
-# Same seeds and GA, so generation 0 is the same population as exp2_converged's seeds 0-9 and every
+# but the paper gives no window: the 1 s window was our reading (the paper-mode configs and the first
+# exp2_converged run, kept as results/converged/exp2_converged_1s_window). This run takes the rule
+# away to measure what it does; after it, the converged configs read the rule over the whole episode.
+# Same seeds and GA, so generation 0 is the same population as those runs' seeds 0-9, and every
 # difference after it is the rule's.
 # Scale: 10 seeds x 15 generations x 100 genomes = 15,000 genomes, 3 episodes each (~40 min on 2
 # cores). Resumable (make replicate-exp2_no_stuck).

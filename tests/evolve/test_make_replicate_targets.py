@@ -17,7 +17,6 @@ RUNS = (
     "exp1_converged",
     "exp1b_active_converged",
     "exp2_no_stuck",
-    "exp2_stuck_episode",
 )
 
 

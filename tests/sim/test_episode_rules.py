@@ -80,7 +80,7 @@ def test_stuck_at_the_end_of_the_first_window_in_which_no_foot_moved_enough():
 
 
 def test_one_window_as_long_as_the_episode_reads_the_rule_over_the_whole_episode():
-    # configs/replicate_exp2_stuck_episode.yaml: stuck only if no foot ever got 0.01 m from its start
+    # the converged replications' reading: stuck only if no foot ever got 0.01 m from its start
     t = walking_trace(speed_m_s=0.0)  # 2 s = 200 steps; feet still except a 0.02 m shuffle at 0.3-0.4 s
     t.feet_m[30:40, 0, 0] += 0.02
     assert Rules(config(window_s=0.5), t).first(1, 200) == (100, "stuck")  # the window 50..100 saw none

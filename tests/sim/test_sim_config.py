@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import dataclasses
 from pathlib import Path
 
 import pytest
@@ -215,12 +216,10 @@ def test_converged_replications_change_only_the_physics_and_the_budget(name):
     assert c.physics.mode == "converged" and paper.physics.mode == "paper"
     assert c.physics.engine == "mujoco"
     assert c.physics.timestep_s < PAPER_PHYSICS["timestep_s"]
-    assert (c.body, c.duration_s, c.total_mass_kg, c.termination) == (
-        paper.body,
-        paper.duration_s,
-        paper.total_mass_kg,
-        paper.termination,
-    )
+    # the stuck rule read over the whole episode (one window), the paper-mode configs per 1 s window
+    assert c.termination.stuck_window_s == c.duration_s and paper.termination.stuck_window_s == 1.0
+    assert (c.body, c.duration_s, c.total_mass_kg) == (paper.body, paper.duration_s, paper.total_mass_kg)
+    assert dataclasses.replace(c.termination, stuck_window_s=1.0) == paper.termination
     assert (c.physics.gravity_m_s2, c.physics.friction, c.physics.contact_stiffness_n_m) == (
         paper.physics.gravity_m_s2,
         paper.physics.friction,
@@ -234,18 +233,13 @@ def test_converged_replications_change_only_the_physics_and_the_budget(name):
     assert "other" in p.engines and p.conditions >= len(p.engines)  # some condition runs in pybullet
 
 
-@pytest.mark.parametrize(
-    "name, stuck", [("replicate_exp2_no_stuck", (0.0, 1.0)), ("replicate_exp2_stuck_episode", (0.005, 6.0))]
-)
-def test_the_stuck_ablations_are_exp2_converged_on_its_first_seeds_and_generations(name, stuck):
-    """configs/replicate_exp2_no_stuck.yaml (no stuck rule) and replicate_exp2_stuck_episode.yaml (one
-    window, the whole episode): a paired comparison with exp2_converged's seeds 0-9 needs every other
-    setting equal."""
-    ablation = load_config(REPO / "configs" / f"{name}.yaml").to_dict()
+def test_the_stuck_ablation_is_exp2_converged_without_the_stuck_rule_on_its_first_seeds_and_generations():
+    """configs/replicate_exp2_no_stuck.yaml: a paired comparison with the exp2 runs' seeds 0-9 needs
+    every other setting equal (exp2_converged and the 1 s-window run differ from it only in the stuck rule)."""
+    ablation = load_config(REPO / "configs" / "replicate_exp2_no_stuck.yaml").to_dict()
     base = load_config(REPO / "configs" / "replicate_exp2_converged.yaml").to_dict()
-    t = ablation["termination"]
-    assert (t["stuck_distance_m"], t["stuck_window_s"]) == stuck != (0.005, 1.0)
-    assert (base["termination"]["stuck_distance_m"], base["termination"]["stuck_window_s"]) == (0.005, 1.0)
+    assert ablation["termination"]["stuck_distance_m"] == 0.0  # no stuck rule
+    assert (base["termination"]["stuck_distance_m"], base["termination"]["stuck_window_s"]) == (0.005, 6.0)
     assert ablation["duration_s"] == base["duration_s"] == 6.0
     assert (ablation["ga"]["seeds"], ablation["ga"]["generations"]) == (10, 15)
     for d in (ablation, base):
