@@ -52,7 +52,9 @@ def test_existing_configs_keep_their_dict(path):
     elif path.name.startswith("bottle_"):  # the kit evolved for the real world
         assert set(d) == OLD_KEYS | kit | {"perturbations"}
         assert set(d["ga"]) == OLD_GA_KEYS | {"fitness"} and c.ga.fitness == "mean"
-    elif path.name.endswith("_converged.yaml"):  # the 20 kg replications in converged physics
+    elif path.name.endswith(
+        ("_converged.yaml", "_no_stuck.yaml")
+    ):  # the 20 kg replications in converged physics
         assert set(d) == OLD_KEYS | kit | {"perturbations"}
         assert set(d["ga"]) == OLD_GA_KEYS | {"fitness"} and c.ga.fitness == "worst_case"
         assert set(c.perturbations.ranges) == {"timestep_scale"}  # the integrator axes only
