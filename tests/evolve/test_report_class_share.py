@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections import Counter
+from pathlib import Path
 
 import numpy as np
 from ppdw_evolve.report import class_share
@@ -32,7 +33,7 @@ def test_each_compliant_set_is_counted_once_in_its_class():
 
 
 def class_counts(genomes):
-    return class_share.class_counts("biped", genomes)
+    return class_share.class_counts(config_from_dict({"name": "c", "body": "biped"}), genomes)
 
 
 def test_milestone_generations_of_a_run_and_its_last_are_counted(tmp_path):
@@ -49,7 +50,7 @@ def test_milestone_generations_of_a_run_and_its_last_are_counted(tmp_path):
                     continue  # seed 1 is a generation behind
                 loci = np.array([biped(c) for c in pop])
                 store.commit_generation(seed, gen, loci, [{"fitness": 1.0, "terminated": None}] * 2)
-    counts = class_share.read_class_counts(path)
+    counts = class_share.read_class_counts(path, cfg)
     assert sorted(counts) == [0, 1, 2, 3]  # milestones 0, 1, 2 and the last committed, 3
     assert counts[0] == (4, Counter(free=4)) and counts[1] == (4, Counter(free=2, fixed=2))
     assert counts[2] == (4, Counter(suspension=2)) and counts[3] == (2, Counter(fixed=2))
@@ -68,3 +69,16 @@ def test_a_body_without_compliant_genes_has_no_section(tmp_path):
         loci = np.zeros((2, len(named_loci("biped_active"))))
         store.commit_generation(0, 0, loci, [{"fitness": 1.0, "terminated": None}] * 2)
     assert class_share.section(load_run(str(path))) == []
+
+
+def test_a_kit_run_is_decoded_with_its_config_as_the_run_was(tmp_path):
+    """The bottle kit's body needs its config's kit and actuator blocks (families.decode_for); the demo's
+    report counts its population too."""
+    from ppdw_sim.description.genome import genome_length
+    from ppdw_sim.experiment.config import load_config
+
+    cfg = load_config(Path(__file__).resolve().parents[2] / "configs" / "bottle_ppdw.yaml")
+    rng = np.random.default_rng(0)
+    genomes = [rng.integers(-100, 101, size=genome_length(cfg.body)) / 100.0 for _ in range(20)]
+    counts = class_share.class_counts(cfg, genomes)
+    assert sum(counts.values()) > 0 and set(counts) <= {"free", "suspension", "fixed"}

@@ -15,7 +15,8 @@ from collections import Counter
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
-from ppdw_sim.description.families import decode
+from ppdw_sim.description.families import decode_for
+from ppdw_sim.experiment.config import ExperimentConfig
 
 from ppdw_evolve.report import data
 from ppdw_evolve.report import markdown as md
@@ -25,27 +26,27 @@ MILESTONES = (0, 1, 2, 5, 10, 20, 50, 99, 199)
 """Generations counted (those the run has, plus its last)."""
 
 
-def class_counts(body: str, genomes: Iterable[Sequence[float]]) -> Counter:
-    """Table 8 classes of every compliant joint set (one per contralateral pair) of these genomes."""
+def class_counts(config: ExperimentConfig, genomes: Iterable[Sequence[float]]) -> Counter:
+    """Table 8 classes of every compliant joint set (one per contralateral pair) of these genomes,
+    decoded as the run did (decode_for: a kit body needs its config's kit and actuator blocks)."""
     out: Counter = Counter()
     for loci in genomes:
-        for c in data.compliant_sets(decode(body, list(loci))).values():
+        for c in data.compliant_sets(decode_for(config, list(loci))).values():
             out[data.classify_compliance(c.elasticity, c.viscosity)] += 1
     return out
 
 
-def read_class_counts(path: str | Path) -> dict[int, tuple[int, Counter]]:
+def read_class_counts(path: str | Path, config: ExperimentConfig) -> dict[int, tuple[int, Counter]]:
     """Generation -> (genomes, class counts) at the milestone generations up to the last one any seed
     committed, and at that last one (a generation counts the seeds that committed it)."""
     with ResultsStore.open_readonly(path) as store:
-        body = store.run_info()["body"]
         last = max((len(store.generation_rows(s)) - 1 for s in store.seeds()), default=-1)
         wanted = {g for g in MILESTONES if g <= last} | ({last} if last >= 0 else set())
         genomes: dict[int, list[list[float]]] = {g: [] for g in sorted(wanted)}
         for _seed, gen, _idx, loci in store.individual_columns(("loci",)):
             if gen in wanted:
                 genomes[gen].append(json.loads(loci))
-    return {g: (len(gs), class_counts(body, gs)) for g, gs in genomes.items()}
+    return {g: (len(gs), class_counts(config, gs)) for g, gs in genomes.items()}
 
 
 def _share(counts: Counter, *classes: str) -> float | None:
@@ -60,7 +61,7 @@ def section(run: data.RunData) -> list[str]:
     except ValueError:
         return []
     head = ["## Table 8's classes over the whole population per generation", ""]
-    counts = read_class_counts(run.path)
+    counts = read_class_counts(run.path, run.config)
     if not counts:
         return head + ["No generation committed yet.", ""]
     rows = []
