@@ -1,7 +1,8 @@
 # The first experiment (paper sections 3.1-3.3, Tables 4-8, Figs. 4-7) with the paper's 30 seeds in
 # converged physics (issue 22 / issue 24): the 9-link, 8-DOF biped exactly as
 # configs/replicate_exp1.yaml (each contralateral joint set an oscillator or compliant, chosen by
-# evolution; 10 s episodes; same terminations and rates), with the physics chosen by the
+# evolution; 10 s episodes; same terminations, with the stuck rule read over the whole episode, and
+# rates), with the physics chosen by the
 # converged-physics study (docs/model.md, "Converged physics": the 20 kg families' table and the
 # study's results) and robust fitness that sees the integrator.
 #

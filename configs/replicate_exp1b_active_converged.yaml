@@ -1,7 +1,7 @@
 # Section 3.3's comparison walker for configs/replicate_exp1_converged.yaml: every joint set an
 # oscillator (the "actively controlled walker", body biped_active; Figs. 6-7's "active" walker,
 # `report --active-db`), otherwise exactly configs/replicate_exp1b_active.yaml (10 s episodes, same
-# terminations and rates), in the converged exp1's physics and robust fitness, so Figs. 6-7 compare
+# terminations, the stuck rule over the whole episode, and rates), in the converged exp1's physics and robust fitness, so Figs. 6-7 compare
 # two walkers of one physics (docs/model.md, "Converged physics").
 #
 # Scale: 30 seeds x 100 generations x 50 genomes = 150,000 genomes, exp1's converged budget (issue

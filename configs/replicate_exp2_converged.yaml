@@ -1,6 +1,7 @@
 # The second experiment (paper section 4, Tables 9-10, Fig. 12) at the paper's per-seed budget in
 # converged physics (issue 22 / issue 24): the single-actuator biped exactly as
-# configs/replicate_exp2.yaml (same body, 6 s episodes, terminations, crossover/mutation rates),
+# configs/replicate_exp2.yaml (same body, 6 s episodes, terminations, crossover/mutation rates; the stuck
+# rule read over the whole episode, see termination below),
 # with the physics chosen by the converged-physics study (docs/model.md, "Converged physics": the
 # 20 kg families' table and the study's results) and robust fitness that sees the integrator.
 #
