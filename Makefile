@@ -90,13 +90,26 @@ CONVERGED_WORKERS ?= 2
 CONVERGED_RUNS := exp2_converged exp2_torso_pinned exp1_converged exp1b_active_converged
 # exp2's early generations without the stuck rule (docs/replication/README.md):
 ABLATION_RUNS := exp2_no_stuck
-.PHONY: replicate-converged $(addprefix replicate-,$(CONVERGED_RUNS) $(ABLATION_RUNS)) $(addprefix report-,$(CONVERGED_RUNS) $(ABLATION_RUNS))
+.PHONY: replicate-converged $(addprefix replicate-,$(CONVERGED_RUNS) $(ABLATION_RUNS)) $(addprefix report-,$(CONVERGED_RUNS) $(ABLATION_RUNS)) \
+  $(addprefix archive-,$(CONVERGED_RUNS) $(ABLATION_RUNS))
 
+#
+# A machine keeps no files between working sessions, so these runs live in git as well: `make
+# archive-<run>` appends what the database holds beyond results/archive/<run>/ as one new chunk
+# (commit it), and on a clone without the database `make replicate-<run>` first rebuilds it from
+# that archive, then resumes (store/archive.py).
+ARCHIVE := results/archive
 define converged_run
 replicate-$(1): build
-	mkdir -p $(CONVERGED) && $(SETUP) && $(EVOLVE)/evolve --ros-args -p config:=configs/replicate_$(1).yaml \
+	mkdir -p $(CONVERGED) && $(SETUP) && \
+	  { [ -e $(CONVERGED)/$(1).sqlite ] || [ ! -e $(ARCHIVE)/$(1)/manifest.json ] || \
+	    $(EVOLVE)/archive restore --dir $(ARCHIVE)/$(1) --db $(CONVERGED)/$(1).sqlite; } && \
+	  $(EVOLVE)/evolve --ros-args -p config:=configs/replicate_$(1).yaml \
 	  -p backend:=local -p workers:=$(CONVERGED_WORKERS) -p db:=$(CONVERGED)/$(1).sqlite -p export_dir:=$(CONVERGED)/$(1)_best \
-	  $$(if $$(wildcard $(CONVERGED)/$(1).sqlite),-p resume:=true)
+	  -p resume:=true
+
+archive-$(1): build
+	$(SETUP) && $(EVOLVE)/archive append --db $(CONVERGED)/$(1).sqlite --dir $(ARCHIVE)/$(1)
 endef
 $(foreach r,$(CONVERGED_RUNS) $(ABLATION_RUNS),$(eval $(call converged_run,$(r))))
 

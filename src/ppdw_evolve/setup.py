@@ -31,6 +31,7 @@ setup(
             "sensitivity = ppdw_evolve.nodes.sensitivity:main",
             "cluster_jobs = ppdw_evolve.nodes.cluster_jobs:main",
             "replication_table = ppdw_evolve.nodes.replication_table:main",
+            "archive = ppdw_evolve.nodes.archive:main",
         ],
     },
 )

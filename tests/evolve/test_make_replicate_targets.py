@@ -1,6 +1,8 @@
 """The paper-budget runs' Makefile targets (issue 24: "the runs reproduce from the Makefile targets
 on a fresh clone, resuming where they stopped"): each `make replicate-<run>` starts its config on
-its own database, and resumes once that database exists. Read with `make -n` (nothing runs)."""
+its own database, resuming it if there is one; on a clone without the database it first rebuilds it
+from the committed archive (results/archive/<run>/, store/archive.py); `make archive-<run>` appends
+the database to that archive. Read with `make -n` (nothing runs)."""
 
 from __future__ import annotations
 
@@ -30,16 +32,29 @@ def dry_run(target: str, results: Path) -> list[str]:
 
 
 @pytest.mark.parametrize("run", RUNS)
-def test_replicate_target_starts_its_config_and_resumes_once_its_database_exists(run, tmp_path):
+def test_replicate_target_restores_its_archive_then_starts_or_resumes_its_config(run, tmp_path):
     words = dry_run(f"replicate-{run}", tmp_path)
     params = dict(w.split(":=", 1) for w in words if ":=" in w)
     assert params["config"] == f"configs/replicate_{run}.yaml" and (REPO / params["config"]).is_file()
     assert params["db"] == f"{tmp_path}/{run}.sqlite" and params["backend"] == "local"
-    assert "resume" not in params  # a fresh clone: a new run
-    (tmp_path / f"{run}.sqlite").write_bytes(b"")
-    assert (
-        dict(w.split(":=", 1) for w in dry_run(f"replicate-{run}", tmp_path) if ":=" in w)["resume"] == "true"
+    assert params["resume"] == "true"  # resumes the database if it holds a run, else starts one
+    out = subprocess.run(["make", "-n", f"replicate-{run}", f"CONVERGED={tmp_path}"], cwd=REPO,
+                         capture_output=True, text=True, timeout=60, check=True).stdout  # fmt: skip
+    line = " ".join(
+        next(x for x in out.replace("\\\n", " ").splitlines() if "/evolve --ros-args" in x).split()
     )
+    restore = (f"{{ [ -e {tmp_path}/{run}.sqlite ] || [ ! -e results/archive/{run}/manifest.json ] || "
+               f"ros_ws/install/ppdw_evolve/lib/ppdw_evolve/archive restore --dir results/archive/{run} "
+               f"--db {tmp_path}/{run}.sqlite; }} && ros_ws/install/ppdw_evolve/lib/ppdw_evolve/evolve")  # fmt: skip
+    assert restore in line
+
+
+@pytest.mark.parametrize("run", RUNS)
+def test_archive_target_appends_the_runs_database_to_its_committed_archive(run, tmp_path):
+    out = subprocess.run(["make", "-n", f"archive-{run}", f"CONVERGED={tmp_path}"], cwd=REPO,
+                         capture_output=True, text=True, timeout=60, check=True).stdout  # fmt: skip
+    line = next(x for x in out.splitlines() if "/archive append" in x)
+    assert line.endswith(f"/archive append --db {tmp_path}/{run}.sqlite --dir results/archive/{run}")
 
 
 def test_report_targets_read_each_runs_database_into_its_docs_folder(tmp_path):

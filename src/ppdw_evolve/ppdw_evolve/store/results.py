@@ -326,6 +326,12 @@ class ResultsStore:
         return store
 
     @classmethod
+    def create_empty(cls, path: str | Path) -> None:
+        """Write an empty results database of this schema at ``path`` (no run, no lock kept): the
+        starting point of store/archive.py's restore."""
+        cls._open_rw(Path(path)).close()
+
+    @classmethod
     def _open_rw(cls, path: Path) -> ResultsStore:
         if path.parent and not path.parent.exists():
             path.parent.mkdir(parents=True, exist_ok=True)
@@ -456,6 +462,16 @@ class ResultsStore:
                 )
 
     # --------------------------------------------------------------------------- reading
+    @contextlib.contextmanager
+    def read_snapshot(self) -> Iterator[sqlite3.Connection]:
+        """The connection inside one read transaction: every query sees the same committed
+        generations, while a run may commit more meanwhile (store/archive.py)."""
+        self._conn.execute("BEGIN")
+        try:
+            yield self._conn
+        finally:
+            self._conn.execute("COMMIT")
+
     def run_info(self) -> dict:
         """The run row: config_name, body, config_source, config (dict), code_version, started_at."""
         row = self._conn.execute(
