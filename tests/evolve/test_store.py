@@ -221,3 +221,15 @@ def test_best_individual_over_generations_ties_go_to_the_earliest(tmp_path):
     store.commit_generation(6, 0, loci, [{"fitness": 1.0}, {"fitness": 1.0}, {"fitness": 0.0}])
     assert (store.best_individual(6)["generation"], store.best_individual(6)["index"]) == (0, 0)
     assert store.best_individual(7) is None and store.seeds() == [5, 6]
+
+
+def test_individual_columns_of_chosen_generations_only(tmp_path):
+    store = ResultsStore.create(tmp_path / "run.sqlite", CONFIG)
+    for seed in (0, 1):
+        for g in range(4):
+            commit(store, seed, g)
+    every = list(store.individual_columns(("fitness",)))
+    assert len(every) == 2 * 4 * 6 and every == sorted(every)
+    some = list(store.individual_columns(("fitness",), generations=[3, 1, 3, 9]))
+    assert some == [row for row in every if row[1] in (1, 3)]
+    assert list(store.individual_columns(("fitness",), generations=())) == []

@@ -43,9 +43,8 @@ def read_class_counts(path: str | Path, config: ExperimentConfig) -> dict[int, t
         last = max((len(store.generation_rows(s)) - 1 for s in store.seeds()), default=-1)
         wanted = {g for g in MILESTONES if g <= last} | ({last} if last >= 0 else set())
         genomes: dict[int, list[list[float]]] = {g: [] for g in sorted(wanted)}
-        for _seed, gen, _idx, loci in store.individual_columns(("loci",)):
-            if gen in wanted:
-                genomes[gen].append(json.loads(loci))
+        for _seed, gen, _idx, loci in store.individual_columns(("loci",), generations=wanted):
+            genomes[gen].append(json.loads(loci))
     return {g: (len(gs), class_counts(config, gs)) for g, gs in genomes.items()}
 
 

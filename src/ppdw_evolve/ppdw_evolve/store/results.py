@@ -30,7 +30,7 @@ import logging
 import math
 import sqlite3
 import subprocess
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -518,8 +518,11 @@ class ResultsStore:
         names = [d[0] for d in cur.description]
         return [dict(zip(names, r, strict=True)) for r in cur]
 
-    def individual_columns(self, columns: Sequence[str]) -> Iterator[tuple]:
-        """``(seed, generation, idx, *columns)`` of every committed individual, in key order.
+    def individual_columns(
+        self, columns: Sequence[str], generations: Iterable[int] | None = None
+    ) -> Iterator[tuple]:
+        """``(seed, generation, idx, *columns)`` of every committed individual, in key order; with
+        ``generations``, only those generations' individuals (filtered in SQL: no other row reaches Python).
 
         ``columns``: any of ``loci``, ``parent``, ``copied``, ``result`` and :data:`RESULT_COLUMNS`
         (a light read for per-generation summaries of large databases).
@@ -529,7 +532,14 @@ class ResultsStore:
         if bad:
             raise StoreError(f"individual_columns: unknown column(s) {bad}; allowed: {list(allowed)}")
         cols = "".join(f", {c}" for c in columns)
-        yield from self._conn.execute(f"SELECT seed, generation, idx{cols} FROM individual ORDER BY 1, 2, 3")
+        sql = f"SELECT seed, generation, idx{cols} FROM individual"
+        if generations is None:
+            yield from self._conn.execute(f"{sql} ORDER BY 1, 2, 3")
+            return
+        wanted = sorted({int(g) for g in generations})
+        yield from self._conn.execute(
+            f"{sql} WHERE generation IN ({', '.join('?' * len(wanted))}) ORDER BY 1, 2, 3", wanted
+        )
 
     def ga_state(self, seed: int, generation: int) -> dict | None:
         """The GA state stored with a generation, None if there is none."""
