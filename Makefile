@@ -113,7 +113,17 @@ archive-$(1): build
 endef
 $(foreach r,$(CONVERGED_RUNS) $(ABLATION_RUNS),$(eval $(call converged_run,$(r))))
 
-replicate-converged: $(addprefix replicate-,$(CONVERGED_RUNS))
+# In this order: exp2_torso_pinned last, since it is complete and reported, and its database went
+# with its machine before archives existed (docs/replication/README.md); running it again gives
+# the same database (the same seeds), hours later.
+CONVERGED_ORDER := exp2_converged exp1_converged exp1b_active_converged exp2_torso_pinned
+replicate-converged: $(addprefix replicate-,$(CONVERGED_ORDER))
+
+# Append every converged run's database that exists here to its archive (then commit results/archive/).
+.PHONY: archive-converged
+archive-converged: build
+	$(SETUP) && for r in $(CONVERGED_RUNS) $(ABLATION_RUNS); do [ ! -e $(CONVERGED)/$$r.sqlite ] || \
+	  $(EVOLVE)/archive append --db $(CONVERGED)/$$r.sqlite --dir $(ARCHIVE)/$$r || exit 1; done
 
 report-exp2_converged report-exp2_torso_pinned report-exp1b_active_converged $(addprefix report-,$(ABLATION_RUNS)): report-%: build
 	$(SETUP) && $(EVOLVE)/report --db $(CONVERGED)/$*.sqlite --out docs/replication/$* --workers 2
