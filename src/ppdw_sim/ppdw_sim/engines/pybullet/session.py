@@ -108,7 +108,10 @@ class PybulletSession:
         self.k = 0
 
     def advance(self, fall_height_m: float) -> int:
-        """Run up to the session's chunk of steps (engines/base.Session.advance)."""
+        """Run up to the session's chunk of steps (engines/base.Session.advance).
+
+        The chunk's trace rows are gathered as Python floats and written into the trace's arrays once
+        at its end (the same float64 values as writing them per step, for less time per step)."""
         plan, world, trace = self.plan, self.world, self.trace
         c, body = world.client, world.body
         idx, osc_pos, comp_pos, osc_idx, comp_idx = (
@@ -126,10 +129,14 @@ class PybulletSession:
         get_links, get_base = pb.getLinkStates, pb.getBasePositionAndOrientation
         link_ids, touches = world.link_ids, world.trunk_touches_ground
         flat, sn, cs = self.flat, self.sn, self.cs
+        crawl, step, isfinite = self.crawl, world.step, math.isfinite
         q, dq = self.q, self.dq
         torques: list[float] = []
+        first = self.k + 1
         last = min(plan.steps, self.k + self.chunk)
-        for k in range(self.k + 1, last + 1):
+        heights, finite, contact, feet_rows, position_rows = [], [], [], [], []
+        servo_torque, servo_speed = [], []
+        for k in range(first, last + 1):
             if brake:
                 torques, targets, limits = compliant.commands(
                     [q[p] for p in comp_pos], [dq[p] for p in comp_pos], self.motor_tau
@@ -165,32 +172,31 @@ class PybulletSession:
                 torques, targets, limits = probe.commands([q[p] for p in comp_pos], push)
                 apply_compliant(c, body, comp_idx, torques, targets, limits)
             push()
-            world.step()
+            step()
             states = get_states(body, idx, physicsClientId=c)
             work = 0.0
-            for i, p in enumerate(osc_pos):
-                s = states[p]
-                trace.servo_torque_nm[k - 1, i] = s[3]
-                trace.servo_speed_rad_s[k - 1, i] = s[1]
-                work += abs(s[3] * s[1])
+            osc_tau = [states[p][3] for p in osc_pos]
+            osc_speed = [states[p][1] for p in osc_pos]
+            for tau, speed in zip(osc_tau, osc_speed, strict=True):
+                work += abs(tau * speed)
+            servo_torque.append(osc_tau)
+            servo_speed.append(osc_speed)
             q = [s[0] for s in states]
             dq = [s[1] for s in states]
             self.motor_tau = [states[p][3] for p in comp_pos]
-            self.servo_tau = [states[p][3] for p in osc_pos]
+            self.servo_tau = osc_tau
             positions = [get_base(body, physicsClientId=c)[0]]
             positions += [s[0] for s in get_links(body, link_ids, physicsClientId=c)]
             if flat:
-                com_z = sum(m * p[2] for m, p in zip(masses, positions, strict=True))
+                com_z = sum([m * p[2] for m, p in zip(masses, positions, strict=True)])
             else:
-                com_z = sum(m * (cs * p[2] - sn * p[0]) for m, p in zip(masses, positions, strict=True))
-            self.positions[k] = positions
-            trace.height_m[k] = com_z
-            trace.feet_m[k] = [positions[f] for f in feet]
-            trace.finite[k] = math.isfinite(
-                work + com_z + sum(q) + sum(dq) + sum(p[0] + p[1] for p in positions)
-            )
-            touching = self.crawl and touches()
-            trace.trunk_contact[k] = touching
+                com_z = sum([m * (cs * p[2] - sn * p[0]) for m, p in zip(masses, positions, strict=True)])
+            position_rows.append(positions)
+            heights.append(com_z)
+            feet_rows.append([positions[f] for f in feet])
+            finite.append(isfinite(work + com_z + sum(q) + sum(dq) + sum([p[0] + p[1] for p in positions])))
+            touching = crawl and touches()
+            contact.append(touching)
             self.k = k
             if self.chunk == 1:
                 effort = np.array([s[3] for s in states])  # motor torques; + the explicit spring torques
@@ -199,6 +205,16 @@ class PybulletSession:
                 self._frame = (np.array(q), np.array(dq), effort)
             if touching or not com_z >= fall_height_m:
                 break
+        end = self.k + 1
+        if end > first:
+            self.positions[first:end] = position_rows
+            trace.height_m[first:end] = heights
+            trace.feet_m[first:end] = feet_rows
+            trace.finite[first:end] = finite
+            trace.trunk_contact[first:end] = contact
+            if osc_pos:
+                trace.servo_torque_nm[first - 1 : end - 1] = servo_torque
+                trace.servo_speed_rad_s[first - 1 : end - 1] = servo_speed
         self.q, self.dq = q, dq
         return self.k
 
