@@ -169,3 +169,36 @@ def test_committed_archives_hold_every_chunk_their_manifest_names(manifest):
         assert path.is_file(), f"{path} is named in its manifest but missing: git add it"
         assert hashlib.sha256(path.read_bytes()).hexdigest() == chunk["sha256"], path
     archive.archived_generations(data)
+
+
+def _git(repo: Path, *args: str) -> str:
+    return subprocess.run(["git", "-C", str(repo), *args], check=True, capture_output=True, text=True).stdout
+
+
+def test_archive_loop_commits_only_each_runs_archive_into_the_target_checkout(tmp_path):
+    """scripts/archive_loop.sh once (interval 0): a run clone's database becomes a commit of its archive
+    folder in the target checkout, other staged work there stays staged, and a second pass with
+    nothing new commits nothing."""
+    run_clone, target = tmp_path / "run", tmp_path / "main"
+    (run_clone / "results/converged").mkdir(parents=True)
+    for name in (".venv", "ros_ws"):  # the clone's built environment: this checkout's
+        (run_clone / name).symlink_to(REPO / name)
+    stopped_run(run_clone / "results/converged/exp2_no_stuck.sqlite", (1, 1))
+    target.mkdir()
+    _git(target, "init", "-q")
+    _git(target, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-q", "--allow-empty", "-m", "start")
+    (target / "work.txt").write_text("staged, not the loop's\n")
+    _git(target, "add", "work.txt")
+    env = {**os.environ, "GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@t", "GIT_COMMITTER_NAME": "t",
+           "GIT_COMMITTER_EMAIL": "t@t"}  # fmt: skip
+    script = [str(REPO / "scripts/archive_loop.sh"), str(run_clone), str(target), "0"]
+    for _ in range(2):
+        out = subprocess.run(script, capture_output=True, text=True, timeout=120, env=env)
+        assert out.returncode == 0, out.stderr
+    log = _git(target, "log", "--format=%s", "--name-only")
+    assert log.count("archive: exp2_no_stuck") == 1, log
+    assert "results/archive/exp2_no_stuck/manifest.json" in log and "work.txt" not in log
+    assert _git(target, "status", "--porcelain").splitlines() == ["A  work.txt"]
+    restored = tmp_path / "restored.sqlite"
+    archive.restore(target / "results/archive/exp2_no_stuck", restored)
+    assert whole(restored) == whole(run_clone / "results/converged/exp2_no_stuck.sqlite")
