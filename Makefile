@@ -119,6 +119,11 @@ $(foreach r,$(CONVERGED_RUNS) $(ABLATION_RUNS),$(eval $(call converged_run,$(r))
 CONVERGED_ORDER := exp2_converged exp1_converged exp1b_active_converged exp2_torso_pinned
 replicate-converged: $(addprefix replicate-,$(CONVERGED_ORDER))
 
+# The runs that have archives, one line (scripts/archive_loop.sh reads it; needs no build).
+.PHONY: archive-runs
+archive-runs:
+	@echo $(CONVERGED_RUNS) $(ABLATION_RUNS)
+
 # Append every converged run's database that exists here to its archive (then commit results/archive/).
 .PHONY: archive-converged
 archive-converged: build

@@ -6,13 +6,14 @@
 # Every INTERVAL_S seconds (default 1200) appends each converged run's database of RUN_CLONE
 # (results/converged/<run>.sqlite, as `make replicate-converged` writes it there) to
 # TARGET_CHECKOUT/results/archive/<run>/ (default: RUN_CLONE itself) and commits only that folder
-# there. RUN_CLONE must have been built (`make build`); the append reads one snapshot of the database
-# and is safe while the run writes it. Runs until killed; a failed append or commit is logged and
-# tried again next time. Pass INTERVAL_S=0 to append and commit once and exit.
+# there; the runs are those RUN_CLONE's `make archive-runs` lists. RUN_CLONE must have been built
+# (`make build`); the append reads one snapshot of the database and is safe while the run writes it.
+# Runs until killed; a failed append or commit is logged and tried again next time. Pass
+# INTERVAL_S=0 to append and commit once and exit.
 RUN_CLONE=$(cd "${1:?usage: $0 RUN_CLONE [TARGET_CHECKOUT] [INTERVAL_S]}" && pwd)
 TARGET=$(cd "${2:-$RUN_CLONE}" && pwd)
 INTERVAL=${3:-1200}
-RUNS="exp2_converged exp1_converged exp1b_active_converged exp2_torso_pinned exp2_no_stuck"
+RUNS=$(make -s -C "$RUN_CLONE" archive-runs) || { echo "no run list from $RUN_CLONE/Makefile" >&2; exit 2; }
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 ARCHIVE="$RUN_CLONE/ros_ws/install/ppdw_evolve/lib/ppdw_evolve/archive"
 
