@@ -181,7 +181,8 @@ def test_archive_loop_commits_only_each_runs_archive_into_the_target_checkout(tm
     nothing new commits nothing."""
     run_clone, target = tmp_path / "run", tmp_path / "main"
     (run_clone / "results/converged").mkdir(parents=True)
-    for name in (".venv", "ros_ws", "Makefile"):  # the clone's built environment and run list: this checkout's
+    # the clone's built environment and its run list (`make archive-runs`): this checkout's
+    for name in (".venv", "ros_ws", "Makefile"):
         (run_clone / name).symlink_to(REPO / name)
     stopped_run(run_clone / "results/converged/exp2_no_stuck.sqlite", (1, 1))
     target.mkdir()
