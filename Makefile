@@ -113,10 +113,9 @@ archive-$(1): build
 endef
 $(foreach r,$(CONVERGED_RUNS) $(ABLATION_RUNS),$(eval $(call converged_run,$(r))))
 
-# In this order: exp2_torso_pinned last, since it is complete and reported, and its database went
-# with its machine before archives existed (docs/replication/README.md); running it again gives
-# the same database (the same seeds), hours later.
-CONVERGED_ORDER := exp2_converged exp1_converged exp1b_active_converged exp2_torso_pinned
+# In this order: exp2 and its torso-pinned twin (the same settings) first, then exp1 and its
+# active-only walker (docs/replication/README.md).
+CONVERGED_ORDER := exp2_converged exp2_torso_pinned exp1_converged exp1b_active_converged
 replicate-converged: $(addprefix replicate-,$(CONVERGED_ORDER))
 
 # The runs that have archives, one line (scripts/archive_loop.sh reads it; needs no build).
@@ -137,10 +136,15 @@ report-exp1_converged: build
 	$(SETUP) && $(EVOLVE)/report --db $(CONVERGED)/exp1_converged.sqlite \
 	  --active-db $(CONVERGED)/exp1b_active_converged.sqlite --out docs/replication/exp1_converged --workers 2
 
-# The paper-vs-runs table of docs/replication/README.md, from each run's summary.json (run after a report-*).
-.PHONY: replication-table
+# The paper-vs-runs table of docs/replication/README.md, from each run's summary.json (run after a report-*):
+# the converged runs and the first torso-pinned run (stuck rule per 1 s window), kept as evidence.
+TABLE_RUNS := exp2_converged exp2_torso_pinned exp2_torso_pinned_1s_window exp1_converged exp1b_active_converged
+.PHONY: replication-table table-runs
 replication-table: build
-	$(SETUP) && $(EVOLVE)/replication_table --readme docs/replication/README.md --runs $(CONVERGED_RUNS)
+	$(SETUP) && $(EVOLVE)/replication_table --readme docs/replication/README.md --runs $(TABLE_RUNS)
+
+table-runs:
+	@echo $(TABLE_RUNS)
 
 # The model-choice study (docs/replication/sensitivity.md): exp2 at reduced scale per setting in
 # configs/sensitivity/, local backend, resumable; then its tables.

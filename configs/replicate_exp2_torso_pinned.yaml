@@ -2,8 +2,11 @@
 # selector fixed to the torso (ga.actuated_type), so every genome is a torso-actuated walker and the
 # search is only over bodies and compliant joints. It separates "no torso gait exists in this model"
 # from "the search misses it" (the paper: 29 of 100 exp2 seeds ended torso-actuated, its best 3.42 m
-# in 6 s). Scale: 10 seeds x 100 generations x 100 genomes = 100,000 genomes, 3 episodes each (about
-# a third of the exp2 run's wall time). Resumable (make replicate-exp2_torso_pinned).
+# in 6 s). Everything else as exp2_converged, the stuck rule over the whole episode included: the
+# first pinned run read it per 1 s window, as exp2_converged_1s_window did (this file at code
+# 3244fca, stuck_window_s 1.0; its report: docs/replication/exp2_torso_pinned_1s_window/).
+# Scale: 10 seeds x 100 generations x 100 genomes = 100,000 genomes, 3 episodes each (about
+# a third of the exp2 run's wall time: ~4 h on 2 cores). Resumable (make replicate-exp2_torso_pinned).
 name: replicate_exp2_torso_pinned
 description: "exp2 with the actuated joint pinned to the torso, converged physics: 10 seeds x 100 generations x 100 genomes, 6 s"
 body: biped_single_actuator
@@ -24,8 +27,8 @@ physics:
 termination:
   fall_height_ratio: 0.1  # "drops 90% below the initial height" (docs/replication/sensitivity.md)
   crawl_contact: true  # ... and no crawling: a trunk link touching the ground ends the episode
-  stuck_distance_m: 0.005
-  stuck_window_s: 1.0
+  stuck_distance_m: 0.005  # paper section 2.2 (ii)(2): "If the position of the foot does not move more than 0.005 [m]"
+  stuck_window_s: 6.0    # it names no window: one window, the whole episode (as exp2_converged)
 ga:
   seeds: 10         # issue 24: at least 10 seeds x 100 x 100
   actuated_type: torso  # the selector pinned (docs/running.md, ga.actuated_type)

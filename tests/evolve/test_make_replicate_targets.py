@@ -67,13 +67,15 @@ def test_report_targets_read_each_runs_database_into_its_docs_folder(tmp_path):
             assert f"--active-db {tmp_path}/exp1b_active_converged.sqlite" in line
 
 
-def test_replicate_converged_runs_the_incomplete_runs_first_and_archive_converged_covers_every_run(tmp_path):
+def test_replicate_converged_runs_exp2_and_its_torso_pinned_twin_first_and_archive_converged_covers_every_run(
+    tmp_path,
+):
     out = subprocess.run(["make", "-n", "replicate-converged", f"CONVERGED={tmp_path}"], cwd=REPO,
                          capture_output=True, text=True, timeout=60, check=True).stdout  # fmt: skip
     order = [shlex.split(x.split("&&")[-1])[3].split(":=")[1] for x in out.replace("\\\n", " ").splitlines()
              if "/evolve --ros-args" in x]  # fmt: skip
     assert order == [f"configs/replicate_{r}.yaml" for r in
-                     ("exp2_converged", "exp1_converged", "exp1b_active_converged", "exp2_torso_pinned")]  # fmt: skip
+                     ("exp2_converged", "exp2_torso_pinned", "exp1_converged", "exp1b_active_converged")]  # fmt: skip
     out = subprocess.run(["make", "-n", "archive-converged", f"CONVERGED={tmp_path}"], cwd=REPO,
                          capture_output=True, text=True, timeout=60, check=True).stdout  # fmt: skip
     loop = next(x for x in out.replace("\\\n", " ").splitlines() if "archive append" in x)

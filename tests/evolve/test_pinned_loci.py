@@ -185,3 +185,21 @@ def test_a_real_tiny_evolve_job_from_a_pinned_config_file(tmp_path):
                 loci, results = store.population(seed, g)
                 assert {tuple(decode_for(config, row).actuated_sets) for row in loci.tolist()} == {("torso",)}
                 assert len(results) == 4
+
+
+def test_the_torso_pinned_replication_is_exp2_converged_with_the_selector_pinned():
+    """Issue 24's run 2 is "the same settings with the joint-type selector fixed to torso": its config
+    equals exp2_converged's but for the name, the description, the seed count and the pin."""
+    from pathlib import Path
+
+    from ppdw_sim.experiment.config import load_config
+
+    configs = Path(__file__).resolve().parents[2] / "configs"
+    exp2 = load_config(configs / "replicate_exp2_converged.yaml").to_dict()
+    pinned = load_config(configs / "replicate_exp2_torso_pinned.yaml").to_dict()
+    assert pinned["ga"].pop("actuated_type") == "torso" and pinned["ga"].pop("seeds") == 10
+    assert exp2["ga"].pop("actuated_type", None) is None and exp2["ga"].pop("seeds") == 30
+    for d in (exp2, pinned):
+        for key in ("name", "description", "source_path"):
+            d.pop(key, None)
+    assert pinned == exp2

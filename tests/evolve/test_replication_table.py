@@ -4,6 +4,7 @@ each run's summary.json, the goals' verdicts, the marker splice, and the CLI's e
 from __future__ import annotations
 
 import json
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -97,6 +98,8 @@ def test_cli_writes_the_table_and_refuses_a_bad_summary_losing_nothing(tmp_path,
 
 def test_the_committed_table_is_the_one_the_summaries_give():
     readme = REPO / "docs" / "replication" / "README.md"
-    runs = ["exp2_converged", "exp2_torso_pinned", "exp1_converged", "exp1b_active_converged"]
+    runs = subprocess.run(["make", "-s", "table-runs"], cwd=REPO, capture_output=True, text=True, timeout=60,
+                          check=True).stdout.split()  # fmt: skip
+    assert {"exp2_converged", "exp2_torso_pinned", "exp1_converged", "exp1b_active_converged"} <= set(runs)
     text = readme.read_text()
     assert rt.splice(text, rt.table(readme.parent, runs)) == text, "run `make replication-table`"
