@@ -29,157 +29,37 @@ import json
 import logging
 import math
 import sqlite3
-import subprocess
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ppdw_evolve.store.errors import (
+    ConfigMismatchError,
+    SchemaError,
+    StoreError,
+    StoreExistsError,
+    StoreLockedError,
+)
+from ppdw_evolve.store.queries import ResultsQueries
+from ppdw_evolve.store.run_config import code_version, config_diff, config_payload, with_new_defaults
 from ppdw_evolve.store.run_lock import RunLock, RunLockedError
+from ppdw_evolve.store.schema import MIGRATIONS, RESULT_COLUMNS, SCHEMA_SQL, SCHEMA_VERSION
+
+__all__ = [  # the names the rest of ppdw imports from here
+    "RESULT_COLUMNS",
+    "SCHEMA_VERSION",
+    "ConfigMismatchError",
+    "ResultsStore",
+    "SchemaError",
+    "StoreError",
+    "StoreExistsError",
+    "StoreLockedError",
+    "code_version",
+]
 
 log = logging.getLogger(__name__)
-
-SCHEMA_VERSION = 2
-RESULT_COLUMNS = (
-    "fitness",
-    "distance_m",
-    "energy_paper_j",
-    "efficiency_paper_j_per_m",
-    "mechanical_energy_j",
-    "cost_of_transport",
-    "walking_cycle_s",
-    "angular_velocity_rad_s",
-    "terminated",
-    "sim_time_s",
-)
-"""Result keys that also get their own column in ``individual`` (all keys are in ``result`` JSON)."""
-IGNORED_CONFIG_KEYS = frozenset({"source_path"})
-"""Config keys not compared on resume (where the YAML file lives is not what the experiment is)."""
-VOLATILE_COLUMNS = {"run": ("started_at",), "generation": ("wall_time_s", "committed_at")}
-"""Columns that legitimately differ between an uninterrupted and a resumed run."""
-
-_SCHEMA = f"""
-CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
-CREATE TABLE run (
-    id INTEGER PRIMARY KEY CHECK (id = 1), config_name TEXT NOT NULL, body TEXT, config_source TEXT,
-    config_json TEXT NOT NULL, code_version TEXT NOT NULL, started_at TEXT NOT NULL);
-CREATE TABLE session (
-    id INTEGER PRIMARY KEY AUTOINCREMENT, mode TEXT NOT NULL, code_version TEXT NOT NULL,
-    started_at TEXT NOT NULL);
-CREATE TABLE generation (
-    seed INTEGER NOT NULL, generation INTEGER NOT NULL, best_fitness REAL NOT NULL,
-    mean_fitness REAL NOT NULL, worst_fitness REAL NOT NULL, evals INTEGER NOT NULL,
-    wall_time_s REAL, committed_at TEXT NOT NULL, PRIMARY KEY (seed, generation));
-CREATE TABLE individual (
-    seed INTEGER NOT NULL, generation INTEGER NOT NULL, idx INTEGER NOT NULL, parent INTEGER,
-    copied INTEGER, loci TEXT NOT NULL, {", ".join(c + (" TEXT" if c == "terminated" else " REAL") for c in RESULT_COLUMNS)},
-    result TEXT NOT NULL, PRIMARY KEY (seed, generation, idx));
-CREATE TABLE ga_state (
-    seed INTEGER NOT NULL, generation INTEGER NOT NULL, state TEXT NOT NULL,
-    PRIMARY KEY (seed, generation));
-"""
-_TRIAL_TABLE = """
-CREATE TABLE trial (
-    id INTEGER PRIMARY KEY AUTOINCREMENT, seed INTEGER NOT NULL, generation INTEGER NOT NULL,
-    idx INTEGER NOT NULL, distance_m REAL NOT NULL, seconds REAL NOT NULL, notes TEXT NOT NULL,
-    recorded_at TEXT NOT NULL);
-"""
-_SCHEMA += _TRIAL_TABLE
-MIGRATIONS = {1: _TRIAL_TABLE}
-"""SQL that takes a database from schema version N to N + 1."""
-
-
-class StoreError(Exception):
-    """A results database cannot be used as asked (the message says why and what to do)."""
-
-
-class StoreExistsError(StoreError):
-    """The database already holds a run and resume was not requested."""
-
-
-class ConfigMismatchError(StoreError):
-    """Resume was requested with a config different from the stored one."""
-
-
-class StoreLockedError(StoreError):
-    """Another process's run is writing the database (store/run_lock.py)."""
-
-
-class SchemaError(StoreError):
-    """The file is not a ppdw results database of this schema version."""
-
-
-def code_version() -> str:
-    """``git describe --always --dirty --tags`` of this source tree, else the package version."""
-    here = Path(__file__).resolve().parent
-    try:
-        out = subprocess.run(
-            ["git", "-C", str(here), "describe", "--always", "--dirty", "--tags"],
-            capture_output=True,
-            text=True,
-            timeout=5,
-            check=True,
-        )
-        if out.stdout.strip():
-            return "git:" + out.stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        pass
-    try:
-        from importlib.metadata import version
-
-        return "ppdw_evolve " + version("ppdw_evolve")
-    except Exception:  # noqa: BLE001 - any metadata failure means "unknown"
-        return "unknown"
-
-
-def config_payload(config: Any) -> dict:
-    """The JSON-safe config dict of an ExperimentConfig (``to_dict()``) or of a plain dict."""
-    d = config if isinstance(config, dict) else config.to_dict()
-    return json.loads(json.dumps(d, sort_keys=True))
-
-
-def _diff(a: Any, b: Any, path: str = "") -> list[str]:
-    """Dotted paths where two JSON values differ (ignoring :data:`IGNORED_CONFIG_KEYS` at top level)."""
-    if isinstance(a, dict) and isinstance(b, dict):
-        out: list[str] = []
-        for key in sorted(set(a) | set(b)):
-            if not path and key in IGNORED_CONFIG_KEYS:
-                continue
-            sub = f"{path}.{key}" if path else str(key)
-            if key not in a or key not in b:
-                out.append(
-                    f"{sub} (stored {a.get(key, '<missing>')!r}, requested {b.get(key, '<missing>')!r})"
-                )
-            else:
-                out.extend(_diff(a[key], b[key], sub))
-        return out
-    return [] if a == b else [f"{path} (stored {a!r}, requested {b!r})"]
-
-
-def _with_new_defaults(stored: dict, requested: dict) -> dict:
-    """The stored config with the keys it lacks but the requested one has (keys added to
-    ExperimentConfig since it was written, e.g. ``actuator``, ``kit``) at their defaults, so a run
-    written before them still resumes; as stored where it is not an ExperimentConfig."""
-    try:
-        from ppdw_sim.experiment.config import config_from_dict
-
-        defaults = config_payload(config_from_dict(stored))
-    except Exception:  # noqa: BLE001 - not (or no longer) an ExperimentConfig: compare as stored
-        return stored
-
-    def fill(have: Any, new: Any, want: Any) -> Any:
-        if not (isinstance(have, dict) and isinstance(new, dict) and isinstance(want, dict)):
-            return have
-        out = dict(have)
-        for key in want:
-            if key not in have and key in new:
-                out[key] = new[key]
-            elif key in have:
-                out[key] = fill(have[key], new.get(key), want[key])
-        return out
-
-    return fill(stored, defaults, requested)
 
 
 def _now() -> str:
@@ -206,7 +86,7 @@ def _lock_run(path: Path) -> RunLock:
         raise StoreLockedError(str(exc)) from None
 
 
-class ResultsStore:
+class ResultsStore(ResultsQueries):
     """One results database; use the ``create`` / ``resume`` / ``open_readonly`` constructors."""
 
     def __init__(self, path: Path, conn: sqlite3.Connection, readonly: bool) -> None:
@@ -267,7 +147,7 @@ class ResultsStore:
             store.close()
             raise StoreError(f"cannot resume: {path} holds no run")
         requested = config_payload(config)
-        diffs = _diff(_with_new_defaults(store.config_dict(), requested), requested)
+        diffs = config_diff(with_new_defaults(store.config_dict(), requested), requested)
         if diffs:
             store.close()
             raise ConfigMismatchError(
@@ -342,7 +222,7 @@ class ResultsStore:
             conn.execute("PRAGMA synchronous=FULL")
             if store._check_schema(allow_empty=True) is None:
                 conn.executescript(
-                    f"BEGIN IMMEDIATE;{_SCHEMA}INSERT INTO meta VALUES ('schema_version', '{SCHEMA_VERSION}');COMMIT;"
+                    f"BEGIN IMMEDIATE;{SCHEMA_SQL}INSERT INTO meta VALUES ('schema_version', '{SCHEMA_VERSION}');COMMIT;"
                 )
         except BaseException:
             conn.close()
@@ -461,110 +341,6 @@ class ResultsStore:
                     (seed, generation, json.dumps(ga_state, sort_keys=True)),
                 )
 
-    # --------------------------------------------------------------------------- reading
-    @contextlib.contextmanager
-    def read_snapshot(self) -> Iterator[sqlite3.Connection]:
-        """The connection inside one read transaction: every query sees the same committed
-        generations, while a run may commit more meanwhile (store/archive.py)."""
-        self._conn.execute("BEGIN")
-        try:
-            yield self._conn
-        finally:
-            self._conn.execute("COMMIT")
-
-    def run_info(self) -> dict:
-        """The run row: config_name, body, config_source, config (dict), code_version, started_at."""
-        row = self._conn.execute(
-            "SELECT config_name, body, config_source, config_json, code_version, started_at FROM run"
-        ).fetchone()
-        if row is None:
-            raise StoreError(f"{self.path} holds no run")
-        keys = ("config_name", "body", "config_source", "config", "code_version", "started_at")
-        info = dict(zip(keys, row, strict=True))
-        info["config"] = json.loads(info["config"])
-        return info
-
-    def config_dict(self) -> dict:
-        """The stored config (the ``to_dict()`` it was created with)."""
-        return self.run_info()["config"]
-
-    def seeds(self) -> list[int]:
-        """Seeds with at least one committed generation, ascending."""
-        return [r[0] for r in self._conn.execute("SELECT DISTINCT seed FROM generation ORDER BY seed")]
-
-    def last_generation(self, seed: int) -> int | None:
-        """The seed's last committed generation index, None if it has none."""
-        row = self._conn.execute("SELECT MAX(generation) FROM generation WHERE seed=?", (seed,)).fetchone()
-        return row[0]
-
-    def population(self, seed: int, generation: int) -> tuple[np.ndarray, list[dict]]:
-        """Loci (population, n_loci) and result dicts of one committed generation, by index."""
-        rows = self._conn.execute(
-            "SELECT loci, result FROM individual WHERE seed=? AND generation=? ORDER BY idx",
-            (seed, generation),
-        ).fetchall()
-        if not rows:
-            raise StoreError(f"{self.path}: no generation {generation} for seed {seed}")
-        return np.array([json.loads(r[0]) for r in rows], dtype=np.float64), [json.loads(r[1]) for r in rows]
-
-    def generation_rows(self, seed: int | None = None) -> list[dict]:
-        """Generation rows (seed, generation, best/mean/worst_fitness, evals, wall_time_s, committed_at)."""
-        cur = self._conn.execute(
-            "SELECT * FROM generation"
-            + ("" if seed is None else " WHERE seed=?")
-            + " ORDER BY seed, generation",
-            () if seed is None else (seed,),
-        )
-        names = [d[0] for d in cur.description]
-        return [dict(zip(names, r, strict=True)) for r in cur]
-
-    def individual_columns(
-        self, columns: Sequence[str], generations: Iterable[int] | None = None
-    ) -> Iterator[tuple]:
-        """``(seed, generation, idx, *columns)`` of every committed individual, in key order; with
-        ``generations``, only those generations' individuals (filtered in SQL: no other row reaches Python).
-
-        ``columns``: any of ``loci``, ``parent``, ``copied``, ``result`` and :data:`RESULT_COLUMNS`
-        (a light read for per-generation summaries of large databases).
-        """
-        allowed = ("loci", "parent", "copied", "result", *RESULT_COLUMNS)
-        bad = [c for c in columns if c not in allowed]
-        if bad:
-            raise StoreError(f"individual_columns: unknown column(s) {bad}; allowed: {list(allowed)}")
-        cols = "".join(f", {c}" for c in columns)
-        sql = f"SELECT seed, generation, idx{cols} FROM individual"
-        if generations is None:
-            yield from self._conn.execute(f"{sql} ORDER BY 1, 2, 3")
-            return
-        wanted = sorted({int(g) for g in generations})
-        yield from self._conn.execute(
-            f"{sql} WHERE generation IN ({', '.join('?' * len(wanted))}) ORDER BY 1, 2, 3", wanted
-        )
-
-    def ga_state(self, seed: int, generation: int) -> dict | None:
-        """The GA state stored with a generation, None if there is none."""
-        row = self._conn.execute(
-            "SELECT state FROM ga_state WHERE seed=? AND generation=?", (seed, generation)
-        ).fetchone()
-        return None if row is None else json.loads(row[0])
-
-    def best_individual(self, seed: int, up_to_generation: int | None = None) -> dict | None:
-        """Best individual of a seed over all generations, or over generations <= ``up_to_generation``
-        (the best so far after it); ties: earliest generation, lowest index.
-
-        Returns ``{"seed", "generation", "index", "loci", "result"}`` or None if the seed has none.
-        """
-        limit = "" if up_to_generation is None else " AND generation<=?"
-        row = self._conn.execute(
-            f"SELECT generation, idx, loci, result FROM individual WHERE seed=?{limit} "
-            "ORDER BY fitness DESC, generation ASC, idx ASC LIMIT 1",
-            (seed,) if up_to_generation is None else (seed, up_to_generation),
-        ).fetchone()
-        if row is None:
-            return None
-        loci, result = json.loads(row[2]), json.loads(row[3])
-        return {"seed": seed, "generation": row[0], "index": row[1], "loci": loci, "result": result}
-
     # --------------------------------------------------------------------------- trials
     def add_trial(self, seed: int, distance_m: float, seconds: float, notes: str = "") -> dict:
         """Store a measured run of seed's built walker (its best so far); StoreError for bad input."""
@@ -591,26 +367,3 @@ class ResultsStore:
                 strict=True,
             )
         )
-
-    def trials(self) -> list[dict]:
-        """Every stored trial in the order recorded (none in a schema-1 database)."""
-        tables = {r[0] for r in self._conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
-        if "trial" not in tables:
-            return []
-        keys = ("seed", "generation", "index", "distance_m", "seconds", "notes", "recorded_at")
-        rows = self._conn.execute(
-            "SELECT seed, generation, idx, distance_m, seconds, notes, recorded_at FROM trial ORDER BY id"
-        ).fetchall()
-        return [dict(zip(keys, r, strict=True)) for r in rows]
-
-    def content(self) -> dict[str, list[tuple]]:
-        """Every table's rows in key order without :data:`VOLATILE_COLUMNS` or sessions (for comparisons)."""
-        out: dict[str, list[tuple]] = {}
-        for table in ("meta", "run", "generation", "individual", "ga_state"):
-            cols = [r[1] for r in self._conn.execute(f"PRAGMA table_info({table})")]
-            keep = [c for c in cols if c not in VOLATILE_COLUMNS.get(table, ())]
-            order = ", ".join(str(i + 1) for i in range(min(3, len(keep))))
-            out[table] = self._conn.execute(
-                f"SELECT {', '.join(keep)} FROM {table} ORDER BY {order}"
-            ).fetchall()
-        return out
