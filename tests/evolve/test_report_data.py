@@ -7,9 +7,10 @@ import math
 import numpy as np
 import pytest
 from ppdw_evolve.report import paper
-from ppdw_evolve.report.data import classify_compliance, energy_episode_kj, paper_types, table8_counts
+from ppdw_evolve.report.data import classify_compliance, energy_episode_kj, paper_types
 from ppdw_evolve.report.markdown import table, to_html
 from ppdw_evolve.report.sim import dominant_frequency_hz, spectrum
+from ppdw_evolve.report.tables import table8_counts
 from ppdw_sim.description.genome import Gene
 
 
@@ -100,8 +101,10 @@ def test_markdown_and_html():
 
 def test_exploit_flag_and_ranking():
     """A walker faster than EXPLOIT_SPEED_M_S is ranked after plausible ones and not counted in Table 10."""
-    from ppdw_evolve.report.data import EXPLOIT_SPEED_M_S, Walker, best_overall, ranked, table_walkers
+    from ppdw_evolve.report.data import EXPLOIT_SPEED_M_S, Walker
     from ppdw_evolve.report.exp2 import fig12_points, table10
+    from ppdw_evolve.report.selection import best_overall
+    from ppdw_evolve.report.tables import ranked, table_walkers
     from ppdw_sim.description.families import decode
     from ppdw_sim.description.genome import genome_length
 

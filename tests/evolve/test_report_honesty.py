@@ -8,17 +8,11 @@ from collections import Counter
 import numpy as np
 import pytest
 from ppdw_evolve.report import figs67, ordering
-from ppdw_evolve.report.data import (
-    RunData,
-    Walker,
-    best_compliant_knee,
-    classify_compliance,
-    compliant_sets,
-    random_class_shares,
-    table8_counts,
-)
+from ppdw_evolve.report.data import RunData, Walker, classify_compliance, compliant_sets
 from ppdw_evolve.report.markdown import table8
+from ppdw_evolve.report.selection import best_compliant_knee
 from ppdw_evolve.report.sensitivity import RandomCompletion, SettingSummary, fixed_share_lines
+from ppdw_evolve.report.tables import random_class_shares, table8_counts
 from ppdw_sim.description.families import decode
 from ppdw_sim.description.genome import random_loci
 from ppdw_sim.experiment.config import config_from_dict

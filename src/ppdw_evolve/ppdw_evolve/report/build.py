@@ -24,6 +24,8 @@ from ppdw_evolve.report import (
     ordering,
     passive_swing,
     robust_fitness,
+    selection,
+    tables,
     trials,
     type_share,
 )
@@ -120,10 +122,10 @@ def _fig4(run: data.RunData, out: Path) -> list[str]:
 
 
 def _tables678(run: data.RunData, top: int) -> list[str]:
-    rows = data.table6_rows(run.walkers, top)
-    counted = data.table_walkers(run.walkers, top)
+    rows = tables.table6_rows(run.walkers, top)
+    counted = tables.table_walkers(run.walkers, top)
     sets = data.joint_sets(run.walkers[0].spec) if run.walkers else []
-    details = data.table8_details(counted)
+    details = tables.table8_details(counted)
     return [
         "## Table 6: the best walkers, by energy efficiency", "",
         f"The best walker of each seed, completed episodes first, ordered by equation 3's efficiency (lower is "
@@ -135,12 +137,12 @@ def _tables678(run: data.RunData, top: int) -> list[str]:
         "sum |tau dq| dt / (m g distance). Actuated DOFs count the paper's four types (upper and lower hip = hip).",
         "", md.table6_ours(rows), "", "The paper's Table 6 (best 9 of 30 seeds, walking > 7 m in 10 s; its "
         "efficiency was 'calculated with average torque 25 Nm'):", "", md.table6_paper(), "",
-        *ordering.embodiment_lines(data.table6_rows(run.walkers, len(run.walkers))),
+        *ordering.embodiment_lines(tables.table6_rows(run.walkers, len(run.walkers))),
         "## Table 7: compliant joints among those walkers", "",
         f"Counted once per contralateral set, over the {len(counted)} Table 6 walkers that completed their episode "
         "(exploits excluded) "
         "(the paper: its 9 walkers; it has no torso column).", "",
-        md.table7(data.table7_counts(counted, sets), len(counted), run.body in data.BIPED_BODIES), "",
+        md.table7(tables.table7_counts(counted, sets), len(counted), run.body in data.BIPED_BODIES), "",
         "## Table 8: compliant joints classified by elasticity Ce and viscosity Cv", "",
         "Our reading of the paper's Table 8: fixed if Ce > 100 or Cv >= 10, else free if Ce < 10, else "
         "suspension (10 <= Ce <= 100; the paper prints 10 < Ce, Ce = 10 exactly is what a locus of 0.00 decodes "
@@ -148,7 +150,7 @@ def _tables678(run: data.RunData, top: int) -> list[str]:
         "coefficients are N m/rad and N m s/rad (the paper writes N/m, Ns/m) over the same 1e-2..1e4 range. "
         "The paper's biped has no torso joint in Tables 7-8, so its count compares with the column without "
         f"the torso. {_random_classes(run.body)}", "",
-        md.table8(data.table8_counts(details), data.table8_counts(details, without=("torso",))), "",
+        md.table8(tables.table8_counts(details), tables.table8_counts(details, without=("torso",))), "",
         md.table8_details(details), "",
     ]  # fmt: skip
 
@@ -156,7 +158,7 @@ def _tables678(run: data.RunData, top: int) -> list[str]:
 def _random_classes(body: str) -> str:
     """The classes of a random compliant joint (uniform loci), from the decoder: the baseline of Table 8."""
     try:
-        shares = data.random_class_shares(body)
+        shares = tables.random_class_shares(body)
     except ValueError:
         return ""
     parts = ", ".join(f"{100 * shares[c]:.1f} % {c}" for c in data.CLASSES)
@@ -186,12 +188,12 @@ def _table10(run: data.RunData, out: Path) -> list[str]:
 
 
 def _pictures(run: data.RunData, out: Path, render: bool) -> list[str]:
-    best = data.best_overall(run.walkers)
+    best = selection.best_overall(run.walkers)
     head = ["## Figs. 5 / 14: the best walker", ""]
     if best is None:
         return head + ["No generation committed yet.", ""]
     shown = [(best, "best_walker")]
-    exploits = data.exploits(run.walkers)
+    exploits = selection.exploits(run.walkers)
     if exploits and exploits[0] is not best:
         shown.append((exploits[0], "exploit_walker"))
     lines: list[str] = []

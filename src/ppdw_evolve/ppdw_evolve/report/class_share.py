@@ -3,7 +3,7 @@ joints away from what a random genome has?
 
 The report's Table 8 counts the best walkers' compliant joints; this section counts every committed
 genome's compliant joint sets (decoded by ppdw_sim's decoder, one source of truth) at milestone
-generations, beside the random prior (data.random_class_shares). A share that falls from the prior
+generations, beside the random prior (tables.random_class_shares). A share that falls from the prior
 says the run selects against that class; one that stays says the best walkers' classes are what the
 population has anyway. Nothing is re-simulated.
 """
@@ -18,7 +18,7 @@ from pathlib import Path
 from ppdw_sim.description.families import decode_for
 from ppdw_sim.experiment.config import ExperimentConfig
 
-from ppdw_evolve.report import data
+from ppdw_evolve.report import data, tables
 from ppdw_evolve.report import markdown as md
 from ppdw_evolve.store.results import ResultsStore
 
@@ -56,7 +56,7 @@ def _share(counts: Counter, *classes: str) -> float | None:
 def section(run: data.RunData) -> list[str]:
     """The report's section (nothing for a body without compliant joint genes)."""
     try:
-        prior = data.random_class_shares(run.body)
+        prior = tables.random_class_shares(run.body)
     except ValueError:
         return []
     head = ["## Table 8's classes over the whole population per generation", ""]

@@ -1,4 +1,5 @@
-"""Report data (pure, no plotting, no simulation): a run's rows, its best walkers and the paper's tables.
+"""Report data (pure, no plotting, no simulation): a run's rows and its best walkers per seed (their
+Tables 6-8: report/tables.py; which one a figure shows: report/selection.py).
 
 The best walker of a seed is ``ResultsStore.best_individual`` (highest fitness over all generations).
 Its per-joint details come from re-decoding its loci with :func:`ppdw_sim.description.families.decode`, the one
@@ -15,7 +16,7 @@ from dataclasses import dataclass, field
 from ppdw_sim.description.body import WalkerSpec
 from ppdw_sim.description.control import Compliance
 from ppdw_sim.description.families import decode_for
-from ppdw_sim.description.genome import BIPED_SETS, QUADRUPED_SETS, Gene, gene_table
+from ppdw_sim.description.genome import BIPED_SETS, QUADRUPED_SETS
 from ppdw_sim.experiment.config import ConfigError, ExperimentConfig, config_from_dict
 
 from ppdw_evolve.report import paper
@@ -223,127 +224,3 @@ def paper_scale(body: str) -> paper.Scale | None:
     if body in ("biped", "biped_active"):
         return paper.EXP1_SCALE
     return None
-
-
-def ranked(walkers: Sequence[Walker]) -> list[Walker]:
-    """Walkers ordered as Table 6: completed plausible episodes by efficiency (lower first, none last),
-    then exploits, then the rest by fitness."""
-
-    def key(w: Walker) -> tuple:
-        eff = finite(w.result.get("efficiency_paper_j_per_m"))
-        group = 0 if w.plausible_walker else (1 if w.walked else 2)
-        return (group, eff is None, eff if eff is not None else 0.0, -w.fitness, w.seed)
-
-    return sorted(walkers, key=key)
-
-
-def table6_rows(walkers: Sequence[Walker], top: int) -> list[dict]:
-    """Table 6 rows: the ``top`` best walkers (one per seed) in the order of :func:`ranked`."""
-    rows = []
-    for w in ranked(walkers)[:top]:
-        r = w.result
-        rows.append(
-            {
-                "seed": w.seed,
-                "generation": w.generation,
-                "distance_m": finite(r.get("distance_m")),
-                "cycle_s": finite(r.get("walking_cycle_s")),
-                "angular_velocity_rad_s": finite(r.get("angular_velocity_rad_s")),
-                "efficiency_j_per_m": finite(r.get("efficiency_paper_j_per_m")),
-                "efficiency_25nm_j_per_m": finite(r.get("efficiency_paper_25nm_j_per_m")),
-                "cost_of_transport": finite(r.get("cost_of_transport")),
-                "actuated_sets": list(w.spec.actuated_sets),
-                "actuated_dofs": len(paper_types(w.spec.actuated_sets)),
-                "terminated": r.get("terminated"),
-                "status": w.status,
-            }
-        )
-    return rows
-
-
-def table_walkers(walkers: Sequence[Walker], top: int) -> list[Walker]:
-    """The walkers Tables 7 and 8 count: Table 6's walkers that completed their episode (no exploits)."""
-    return [w for w in ranked(walkers)[:top] if w.plausible_walker]
-
-
-def table7_counts(walkers: Sequence[Walker], sets: Sequence[str]) -> dict[str, int]:
-    """Table 7: per joint set, how many of the walkers have it compliant."""
-    return {s: sum(1 for w in walkers if s in w.compliant_sets) for s in sets}
-
-
-def table8_details(walkers: Sequence[Walker]) -> list[dict]:
-    """Every compliant joint set of the walkers with its Ce, Cv and Table 8 class."""
-    out = []
-    for w in walkers:
-        for s, c in w.compliant_sets.items():
-            cls = classify_compliance(c.elasticity, c.viscosity)
-            out.append(
-                {"seed": w.seed, "set": s, "elasticity": c.elasticity, "viscosity": c.viscosity, "class": cls}
-            )
-    return out
-
-
-def table8_counts(details: Sequence[dict], without: Sequence[str] = ()) -> dict[str, int]:
-    """Table 8: number of compliant joint sets in each class (sets named in ``without`` not counted;
-    the paper's Table 8 has no torso joint, so ``without=("torso",)`` is its count)."""
-    return {c: sum(1 for d in details if d["class"] == c and d.get("set") not in without) for c in CLASSES}
-
-
-def random_class_shares(body: str = "biped") -> dict[str, float]:
-    """Table 8 class shares of a compliant joint set whose elasticity and viscosity loci are uniform on the
-    grid (what a random genome's compliant joint is): exact over the 201 x 201 locus pairs, decoded by the
-    family's own genes (its first ``*.elasticity`` / ``*.viscosity`` pair)."""
-    table = gene_table(body)
-    ce = next((g for g in table if g.name.endswith(".elasticity")), None)
-    cv = next((g for g in table if g.name.endswith(".viscosity")), None)
-    if ce is None or cv is None:
-        raise ValueError(f"body {body!r} has no compliant joint genes")
-    grid = [k / 100.0 for k in range(-100, 101)]
-    counts = dict.fromkeys(CLASSES, 0)
-    for e in _decoded(ce, grid):
-        for v in _decoded(cv, grid):
-            counts[classify_compliance(e, v)] += 1
-    n = len(grid) ** 2
-    return {c: counts[c] / n for c in CLASSES}
-
-
-def _decoded(gene: Gene, grid: Sequence[float]) -> list[float]:
-    return [float(gene.decode(g)) for g in grid]
-
-
-def _best(pool: Sequence[Walker]) -> Walker | None:
-    """Highest fitness, non-exploits first (ties: lowest seed)."""
-    return max(pool, key=lambda w: (not w.exploit, w.fitness, -w.seed)) if pool else None
-
-
-def best_compliant(walkers: Sequence[Walker]) -> Walker | None:
-    """The best (non-exploit first) walker with at least one compliant joint."""
-    return _best([w for w in walkers if w.compliant_sets])
-
-
-KNEE_SET = "knee"
-
-
-def best_compliant_knee(walkers: Sequence[Walker]) -> tuple[Walker | None, bool]:
-    """Figs. 6-7's compliant walker: the best walker whose knee is compliant (one whose nominal episode
-    completed and is no exploit, if there is one: a robust run's fitness is its worst world), and True;
-    if none has a compliant knee, the best walker with any compliant joint, and False (its knee is an
-    oscillator, so its knee spectrum says nothing about passive knee swing)."""
-    knees = [w for w in walkers if KNEE_SET in w.compliant_sets]
-    knee = _best([w for w in knees if w.plausible_walker] or knees)  # the figures re-run its nominal episode
-    return (knee, True) if knee is not None else (best_compliant(walkers), False)
-
-
-def best_active(walkers: Sequence[Walker]) -> Walker | None:
-    """The best (non-exploit first) walker without compliant joints (the paper's actively controlled walker)."""
-    return _best([w for w in walkers if not w.compliant_sets and w.spec.actuated_sets])
-
-
-def best_overall(walkers: Sequence[Walker]) -> Walker | None:
-    """The run's best walker: highest fitness among non-exploits (ties: lowest seed)."""
-    return _best(walkers)
-
-
-def exploits(walkers: Sequence[Walker]) -> list[Walker]:
-    """Walkers flagged as simulator exploits, best first."""
-    return sorted((w for w in walkers if w.exploit), key=lambda w: -w.fitness)

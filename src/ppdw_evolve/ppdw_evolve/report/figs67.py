@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 from ppdw_sim.description.control import Oscillator
 
-from ppdw_evolve.report import data, paper
+from ppdw_evolve.report import data, paper, selection
 from ppdw_evolve.report import figures as figs
 from ppdw_evolve.report import markdown as md
 from ppdw_evolve.report.sim import (
@@ -31,10 +31,10 @@ def section(run: data.RunData, active_run: data.RunData | None, out: Path) -> li
     head = ["## Figs. 6 and 7: hip and knee angles and their spectra", ""]
     if not run.walkers or not plotted_joints(run.walkers[0].spec):
         return head + [f"Not applicable: the `{run.body}` body has no hip/knee joint.", ""]
-    compliant, knee_compliant = data.best_compliant_knee(run.walkers)
+    compliant, knee_compliant = selection.best_compliant_knee(run.walkers)
     pairs = [("compliant walker", compliant, run)]
     active_src = active_run if active_run is not None else run
-    pairs.append(("active-only walker", data.best_active(active_src.walkers), active_src))
+    pairs.append(("active-only walker", selection.best_active(active_src.walkers), active_src))
     trajs, used, notes = [], [], []
     for label, w, src in pairs:
         if w is None:

@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ppdw_evolve.report import convergence as conv
-from ppdw_evolve.report import data, paper
+from ppdw_evolve.report import data, paper, tables
 from ppdw_evolve.report import markdown as md
 
 TORSO_SEEDS_MIN = 0.10
@@ -42,7 +42,7 @@ def summary(run: data.RunData, results: Sequence[conv.WalkerConvergence] | None)
     ref = data.paper_scale(run.body)
     episodes = sum(len(rows) for rows in run.generations.values()) * ga.population
     plausible = [w for w in run.walkers if w.plausible_walker]
-    classes = data.table8_counts(data.table8_details(plausible))
+    classes = tables.table8_counts(tables.table8_details(plausible))
     compliant = sum(classes.values())
     out: dict = {
         "run": run.info["config_name"], "body": run.body, "engine": ph.engine, "timestep_s": ph.timestep_s,

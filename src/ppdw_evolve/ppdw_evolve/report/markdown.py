@@ -48,7 +48,7 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
 
 
 def table6_ours(rows: Sequence[dict]) -> str:
-    """Our Table 6 (rows of :func:`data.table6_rows`)."""
+    """Our Table 6 (rows of :func:`tables.table6_rows`)."""
     head = ["rank", "seed", "gen", "distance (m)", "cycle (s)", "angular velocity (rad/s)",
             "efficiency (J/m, eq. 3)", "efficiency at 25 N m (J/m)", "cost of transport", "actuated sets",
             "actuated DOFs", "status"]  # fmt: skip

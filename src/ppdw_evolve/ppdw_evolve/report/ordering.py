@@ -47,7 +47,7 @@ def spearman(x: Sequence[float], y: Sequence[float]) -> float | None:
 
 
 def embodiment_ordering(rows: Sequence[dict]) -> dict:
-    """Over Table 6 rows (:func:`~ppdw_evolve.report.data.table6_rows`) that completed (no exploits) with both efficiencies: per efficiency kind, the
+    """Over Table 6 rows (:func:`~ppdw_evolve.report.tables.table6_rows`) that completed (no exploits) with both efficiencies: per efficiency kind, the
     Spearman correlation with the actuated DOFs and the median efficiency (J/m) per DOF count."""
     pool = [r for r in rows if r.get("status") == "completed"]
     pool = [r for r in pool if all(_finite(r.get(k)) for k, _ in (MEASURED, AT_25NM))]

@@ -21,6 +21,7 @@ from ppdw_sim.description.control import Compliance
 
 from ppdw_evolve.report import data, paper
 from ppdw_evolve.report import markdown as md
+from ppdw_evolve.report.selection import KNEE_SET
 from ppdw_evolve.report.sim import (
     amplitude_at,
     dominant_frequency_hz,
@@ -30,7 +31,6 @@ from ppdw_evolve.report.sim import (
     spectrum,
 )
 
-KNEE_SET = "knee"
 HEAD = [
     "seed", "fitness (m)", "knee Ce (N m/rad)", "knee Cv (N m s/rad)", "class",
     "swing after 1 s (deg, half peak-to-peak)", "dominant frequency (Hz)", "1/T (Hz)",

@@ -26,9 +26,9 @@ from ppdw_evolve.report.data import (
     classify_compliance,
     compliant_sets,
     finite,
-    random_class_shares,
 )
 from ppdw_evolve.report.exp2 import single_actuator_type
+from ppdw_evolve.report.tables import random_class_shares
 
 TYPES = paper.TABLE10_TYPES
 BODY = "biped_single_actuator"
