@@ -378,32 +378,25 @@ def test_device_disappearing_and_coming_back_is_survived(rigs, tmp_path):
     )
 
 
-def test_missing_port_at_start_is_a_clear_error(tmp_path):
-    bridge = Proc(
-        [executable("ppdw_servo_bridge", "bridge"), *ros_args(port=str(tmp_path / "no_such_port"))],
-        child_env(install_dir()),
-        tmp_path / "bridge.log",
-    )
+def failed_start_output(exe: str, params: dict, log: Path) -> str:
+    """Start ``exe`` of ppdw_servo_bridge with ``params``; it must exit with status 1 (a clear error,
+    no hang) within 30 s. Its output."""
+    proc = Proc([executable("ppdw_servo_bridge", exe), *ros_args(**params)], child_env(install_dir()), log)
     try:
-        assert bridge.wait(30.0) == 1
+        assert proc.wait(30.0) == 1
     finally:
-        bridge.stop()
-    out = bridge.output()
+        proc.stop()
+    return proc.output()
+
+
+def test_missing_port_at_start_is_a_clear_error(tmp_path):
+    out = failed_start_output("bridge", {"port": str(tmp_path / "no_such_port")}, tmp_path / "bridge.log")
     assert "cannot open serial port" in out and "no_such_port" in out
     assert "Traceback" not in out
 
 
 def test_invalid_parameters_at_start_are_a_clear_error(tmp_path):
-    bridge = Proc(
-        [executable("ppdw_servo_bridge", "bridge"), *ros_args(**{"port": "loop://", "torso.min_us": 1800.0})],
-        child_env(install_dir()),
-        tmp_path / "bridge.log",
-    )
-    try:
-        assert bridge.wait(30.0) == 1
-    finally:
-        bridge.stop()
-    out = bridge.output()
+    out = failed_start_output("bridge", {"port": "loop://", "torso.min_us": 1800.0}, tmp_path / "bridge.log")
     assert "invalid parameters" in out and "center_us" in out and "Traceback" not in out
     for params, message in [
         ({"genome": str(tmp_path / "missing.json")}, "cannot read gait file"),
@@ -413,16 +406,7 @@ def test_invalid_parameters_at_start_are_a_clear_error(tmp_path):
             "not in the gait",
         ),
     ]:
-        player = Proc(
-            [executable("ppdw_servo_bridge", "gait_player"), *ros_args(**params)],
-            child_env(install_dir()),
-            tmp_path / "gait_player.log",
-        )
-        try:
-            assert player.wait(30.0) == 1
-        finally:
-            player.stop()
-        out = player.output()
+        out = failed_start_output("gait_player", params, tmp_path / "gait_player.log")
         assert message in out and "Traceback" not in out, out
 
 
