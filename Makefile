@@ -91,7 +91,7 @@ CONVERGED_RUNS := exp2_converged exp2_torso_pinned exp1_converged exp1b_active_c
 # exp2's early generations without the stuck rule (docs/replication/README.md):
 ABLATION_RUNS := exp2_no_stuck
 .PHONY: replicate-converged $(addprefix replicate-,$(CONVERGED_RUNS) $(ABLATION_RUNS)) $(addprefix report-,$(CONVERGED_RUNS) $(ABLATION_RUNS)) \
-  $(addprefix archive-,$(CONVERGED_RUNS) $(ABLATION_RUNS))
+  $(addprefix archive-,$(CONVERGED_RUNS) $(ABLATION_RUNS)) $(addprefix interim-,$(CONVERGED_RUNS) $(ABLATION_RUNS))
 
 #
 # A machine keeps no files between working sessions, so these runs live in git as well: `make
@@ -110,6 +110,12 @@ replicate-$(1): build
 
 archive-$(1): build
 	$(SETUP) && $(EVOLVE)/archive append --db $(CONVERGED)/$(1).sqlite --dir $(ARCHIVE)/$(1)
+
+# The interim reading of a single-actuator run in progress (scripts/interim_reading.py): from the
+# database if this machine has it (a snapshot, safe while the run writes), else from its archive.
+interim-$(1): build
+	$(SETUP) && if [ -e $(CONVERGED)/$(1).sqlite ]; then $(VPY) scripts/interim_reading.py --db $(CONVERGED)/$(1).sqlite; \
+	  else $(VPY) scripts/interim_reading.py --archive $(ARCHIVE)/$(1); fi
 endef
 $(foreach r,$(CONVERGED_RUNS) $(ABLATION_RUNS),$(eval $(call converged_run,$(r))))
 

@@ -129,3 +129,70 @@ def test_a_pinned_run_says_so_in_the_report_header():
     assert line[0] == ("**Pinned loci** (held by every genome, not evolved): `ga.actuated_type: torso` (every genome "
                        "has that joint type); `cycle` = 0.5.")  # fmt: skip
     assert build._pins(RunData("x", {}, CONFIG, [], {})) == []
+
+
+def test_interim_reading_of_the_tiny_run(db):
+    from ppdw_evolve.report import interim
+
+    s = type_share.read_type_shares(db)
+    # seed 0's best: the ankle genome of generation 2 (index 3: 4.0); seed 1's: its generation-1 ankle
+    assert interim.best_so_far(s) == [(0, "ankle", 4.0, 2), (1, "ankle", 4.0, 1)]
+    lines = interim.interim_lines(s)
+    assert lines[0] == "2 seeds at generations 0-1..2 (20 genomes)"
+    rows = [line for line in lines if line[:4] in ("0 | ", "1 | ", "2 | ")]
+    assert [r.split(" | ")[0] for r in rows] == ["0", "1"]  # only generations every seed committed
+    assert rows[0] == "0 | 38 % | 12 % | 38 % | 12 % | 33 % | 0 % | 67 % | 0 % | 0.50 | -1.00 | 1.00 | -1.00"
+    assert (
+        "torso genomes vanished (first generation without one) from 2 of 2 seeds (median generation 1.5)"
+        in lines
+    )
+    assert not any(line.startswith("seed ") for line in lines)  # no seed is >= 50 % torso at its latest
+    assert "best walkers so far by type: torso 0 / hip 0 / knee 0 / ankle 2 of 2" in lines
+    assert "their fitness: median 4.00 m, range 4.00-4.00 m" in lines
+    assert lines[-1] == "best torso genome of any seed: 2.00 m (seed 0, generation 0)"
+
+
+def test_interim_reading_names_the_seeds_torso_genomes_took_over():
+    from ppdw_evolve.report import interim
+
+    counts = np.zeros((2, 3, 4), dtype=np.int64)
+    counts[0] = [[1, 1, 1, 1], [3, 1, 0, 0], [4, 0, 0, 0]]  # seed 0: torso takes over from generation 1
+    counts[1] = [[1, 1, 1, 1], [0, 2, 1, 1], [1, 1, 1, 1]]  # seed 1: torso gone at 1, one back at 2
+    ends = np.zeros((2, 3, 4, len(type_share.ENDS)), dtype=np.int64)
+    ends[..., 0] = counts
+    best = np.where(counts > 0, 0.1 * np.arange(1, 5)[None, None, :], np.nan)
+    best[0, :, 0] = [0.2, 0.3, 0.5]
+    s = type_share.TypeShares([7, 8], counts, ends, np.ones((2, 3), dtype=bool), best)
+    lines = interim.interim_lines(s)
+    assert ("torso genomes vanished (first generation without one) from 1 of 2 seeds (median generation 1); "
+            "back in the latest generation of 1 of them (1-1 genomes)") in lines  # fmt: skip
+    assert ("seed 7: torso 100 % of generation 2 (>= 50 % in 2 generations from 1); "
+            "its best torso genome 0.50 m") in lines  # fmt: skip
+    assert interim.best_so_far(s) == [(7, "torso", 0.5, 2), (8, "ankle", 0.4, 0)]
+    assert "best walkers so far by type: torso 1 / hip 0 / knee 0 / ankle 1 of 2" in lines
+    assert interim.interim_lines(
+        type_share.TypeShares([], counts[:0], ends[:0], np.ones((0, 3), bool), best[:0])
+    ) == ["no generation committed yet"]
+
+
+def test_interim_script_reads_a_live_database_and_its_archive(db, tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from ppdw_evolve.store import archive
+
+    script = Path(__file__).resolve().parents[2] / "scripts" / "interim_reading.py"
+    live = subprocess.run([sys.executable, str(script), "--db", str(db)], capture_output=True, text=True)
+    assert live.returncode == 0, live.stderr
+    archive.append(db, tmp_path / "archive")
+    restored = subprocess.run(
+        [sys.executable, str(script), "--archive", str(tmp_path / "archive")], capture_output=True, text=True
+    )
+    assert restored.returncode == 0, restored.stderr
+    assert live.stdout == restored.stdout and live.stdout.startswith("2 seeds at generations 0-1..2")
+    missing = subprocess.run(
+        [sys.executable, str(script), "--db", str(tmp_path / "none.sqlite")], capture_output=True, text=True
+    )
+    assert missing.returncode == 1 and "none.sqlite: no such database" in missing.stderr
+    assert not (tmp_path / "none.sqlite").exists()

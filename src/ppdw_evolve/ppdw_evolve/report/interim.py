@@ -1,0 +1,103 @@
+"""An interim reading of a single-actuator run still in progress: the numbers the replication README's
+"interim reading" paragraphs quote, from the database (or its archive) alone.
+
+Not a report: no re-simulation, no convergence check. Each seed's best walker *so far* is the genome
+with the highest fitness in any of its committed generations, and its type is the actuated type that
+genome decodes to.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ppdw_evolve.report.type_share import TYPES, TypeShares
+
+STEP = 5
+"""Generations between the rows of the interim tables (plus generation 0 and the latest)."""
+
+
+def _gens(shares: TypeShares) -> list[int]:
+    """Generation 0, every STEP-th and the last generation every seed has committed."""
+    common = int(shares.committed.all(axis=0).sum()) if shares.seeds else 0
+    last = max(common - 1, 0)
+    return sorted({*range(0, last + 1, STEP), last})
+
+
+def best_so_far(shares: TypeShares) -> list[tuple[int, str, float, int]]:
+    """Per seed: (seed, actuated type, fitness in m, generation) of its best genome so far (the first
+    generation and type in TYPES order on a tie); seeds with no committed generation are left out."""
+    out = []
+    for i, seed in enumerate(shares.seeds):
+        best = np.where(np.isfinite(shares.best[i]), shares.best[i], -np.inf)  # (generations, types)
+        if not np.isfinite(best).any():
+            continue
+        g, t = np.unravel_index(int(np.argmax(best)), best.shape)
+        out.append((seed, TYPES[t], float(best[g, t]), int(g)))
+    return out
+
+
+def _pct(x: float) -> str:
+    return "-" if not np.isfinite(x) else f"{100 * x:.0f} %"
+
+
+def _m(x: float) -> str:
+    return "-" if not np.isfinite(x) else f"{x:.2f}"
+
+
+def interim_lines(shares: TypeShares) -> list[str]:
+    """Plain-text lines: the population's composition, completion and best fitness per type at every
+    STEP-th generation, when torso genomes vanished, and the seeds' best walkers so far by type."""
+    if not shares.seeds or not shares.committed.any():
+        return ["no generation committed yet"]
+    latest = [int(np.flatnonzero(c)[-1]) for c in shares.committed]
+    genomes = int(shares.counts.sum())
+    lines = [
+        f"{len(shares.seeds)} seeds at generations 0-{min(latest)}..{max(latest)} ({genomes:,} genomes)",
+        "",
+        "generation | " + " | ".join(f"{t} share" for t in TYPES) + " | "
+        + " | ".join(f"{t} completed" for t in TYPES) + " | "
+        + " | ".join(f"{t} median best (m)" for t in TYPES),
+    ]  # fmt: skip
+    mean, ended = shares.mean_share(), shares.end_share()
+    med, _present = shares.median_best()
+    for g in _gens(shares):
+        cells = [_pct(mean[g, t]) for t in range(len(TYPES))]
+        cells += [_pct(ended[g, t, 0]) for t in range(len(TYPES))]
+        cells += [_m(med[g, t]) for t in range(len(TYPES))]
+        lines.append(f"{g} | " + " | ".join(cells))
+    torso = TYPES.index("torso")
+    gone = shares.first_absent("torso")
+    lost = sorted(g for g in gone.values() if g is not None)
+    rows = range(len(shares.seeds))
+    back = [int(shares.counts[i, latest[i], torso]) for i in rows if gone[shares.seeds[i]] is not None]
+    back = [n for n in back if n > 0]
+    lines += [
+        "",
+        f"torso genomes vanished (first generation without one) from {len(lost)} of {len(shares.seeds)} seeds"
+        + (f" (median generation {np.median(lost):g})" if lost else "")
+        + (f"; back in the latest generation of {len(back)} of them ({min(back)}-{max(back)} genomes)" if back else ""),
+    ]  # fmt: skip
+    share = shares.share()
+    trapped = [i for i in rows if share[i, latest[i], torso] >= 0.5]
+    for i in trapped:
+        seed = shares.seeds[i]
+        run = np.flatnonzero(shares.committed[i] & (share[i, :, torso] >= 0.5))
+        lines.append(
+            f"seed {seed}: torso {_pct(share[i, latest[i], torso])} of generation {latest[i]} (>= 50 % in "
+            f"{run.size} generations from {int(run[0])}); its best torso genome {_m(shares.best[i, latest[i], torso])} m"
+        )
+    best = best_so_far(shares)
+    counts = {t: sum(1 for b in best if b[1] == t) for t in TYPES}
+    fitness = np.array([b[2] for b in best])
+    lines += [
+        "",
+        "best walkers so far by type: " + " / ".join(f"{t} {counts[t]}" for t in TYPES) + f" of {len(best)}",
+        f"their fitness: median {_m(float(np.median(fitness)))} m, range {_m(fitness.min())}-{_m(fitness.max())} m",
+    ]
+    t_best = np.where(np.isfinite(shares.best[:, :, torso]), shares.best[:, :, torso], -np.inf)
+    if np.isfinite(t_best).any():
+        i, g = np.unravel_index(int(np.argmax(t_best)), t_best.shape)
+        lines.append(
+            f"best torso genome of any seed: {_m(float(t_best[i, g]))} m (seed {shares.seeds[i]}, generation {g})"
+        )
+    return lines
