@@ -139,6 +139,16 @@ class Evaluator(ABC):
         first.results = check_results(out, len(first.genomes))
         return first
 
+    def _evaluate_as_batch(self, genomes: np.ndarray, conditions: Sequence[Any] | None) -> list[dict]:
+        """``evaluate`` for a backend whose work runs in ``submit``/``wait_first``: one batch, waited
+        for; cancelled if the wait fails or is interrupted (Ctrl-C), so no worker keeps computing it."""
+        batch = self.submit(genomes, conditions)
+        try:
+            return self.wait_first([batch]).results or []
+        except BaseException:
+            self.cancel([batch])
+            raise
+
     def cancel(self, batches: Sequence[Batch]) -> None:  # noqa: B027 - optional hook, default no-op
         """Drop batches whose results are no longer wanted (best effort)."""
 

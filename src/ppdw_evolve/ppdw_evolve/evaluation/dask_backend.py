@@ -133,12 +133,7 @@ class DaskEvaluator(Evaluator):
 
     def evaluate(self, genomes: np.ndarray, conditions: Sequence[Any] | None = None) -> list[dict]:
         """Results in input order; EvaluationError names the first failing genome."""
-        batch = self.submit(genomes, conditions)
-        try:
-            return self.wait_first([batch]).results or []
-        except BaseException:
-            self.cancel([batch])
-            raise
+        return self._evaluate_as_batch(genomes, conditions)
 
     def submit(self, genomes: np.ndarray, conditions: Sequence[Any] | None = None) -> Batch:
         """Tasks of a few genomes each (base.task_slices; Dask runs earlier submissions first);

@@ -104,12 +104,7 @@ class LocalEvaluator(Evaluator):
         """Results in input order; EvaluationError names the first failing genome."""
         loci = genome_lists(genomes)
         if not self._in_process:
-            batch = self.submit(genomes, conditions)
-            try:
-                return self.wait_first([batch]).results or []
-            except BaseException:
-                self.cancel([batch])
-                raise
+            return self._evaluate_as_batch(genomes, conditions)
         try:
             out = batch_task(self.eval_fn, self.config, loci, conditions)
         except Exception as exc:

@@ -319,12 +319,7 @@ class RosEvaluator(Evaluator):
 
     def evaluate(self, genomes: np.ndarray, conditions: list | None = None) -> list[dict]:
         """Results in input order (robust ones with ``conditions``); blocks until every genome has one."""
-        batch = self.submit(genomes, conditions)
-        try:
-            return self.wait_first([batch]).results or []
-        except BaseException:
-            self.cancel([batch])
-            raise
+        return self._evaluate_as_batch(genomes, conditions)
 
     def close(self) -> None:
         """Stop the sim processes this evaluator started (SIGINT, then SIGKILL)."""
