@@ -83,3 +83,17 @@ def import_message_type(type_name: str) -> Any:
 def is_number(value: Any) -> bool:
     """True for int/float parameter values (not bool): float parameters also accept ``:=1``."""
     return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def absolute_topic(name: str) -> str:
+    """``name`` as a full topic name (a leading ``/`` added if missing)."""
+    return name if name.startswith("/") else "/" + name
+
+
+def topics_parameter(node: Node, name: str = "topics") -> list[str]:
+    """The node's string-array parameter ``name`` as full topic names ([] while it is unset)."""
+    try:
+        topics = node.get_parameter(name).value or []
+    except rclpy.exceptions.ParameterUninitializedException:
+        return []
+    return [absolute_topic(t) for t in topics]

@@ -30,7 +30,13 @@ from rclpy.task import Future
 
 from ppdw_evolve.mcap.reader import RawMessage, iter_raw_messages, part_paths, scan
 from ppdw_evolve.mcap.schema import parse_offered_qos_profiles
-from ppdw_evolve.nodes.node_main import StrictParameters, import_message_type, is_number, run_node
+from ppdw_evolve.nodes.node_main import (
+    StrictParameters,
+    import_message_type,
+    is_number,
+    run_node,
+    topics_parameter,
+)
 
 _LOG = logging.getLogger("ppdw_play")
 
@@ -104,11 +110,7 @@ class PlayNode(StrictParameters, Node):
         self._thread.start()
 
     def _wanted(self) -> list[str]:
-        try:
-            topics = self.get_parameter("topics").value or []
-        except rclpy.exceptions.ParameterUninitializedException:
-            return []
-        return [t if t.startswith("/") else "/" + t for t in topics]
+        return topics_parameter(self)
 
     def _on_set_parameters(self, params: list[Parameter]) -> SetParametersResult:
         for p in params:

@@ -30,7 +30,14 @@ from rclpy.validate_full_topic_name import validate_full_topic_name
 from ppdw_evolve.mcap.recorder import COMPRESSIONS, Recorder, part_path
 from ppdw_evolve.mcap.repair import repair
 from ppdw_evolve.mcap.schema import QosOffer
-from ppdw_evolve.nodes.node_main import StrictParameters, import_message_type, is_number, run_node
+from ppdw_evolve.nodes.node_main import (
+    StrictParameters,
+    absolute_topic,
+    import_message_type,
+    is_number,
+    run_node,
+    topics_parameter,
+)
 
 
 def qos_offer(profile: QoSProfile) -> QosOffer:
@@ -77,7 +84,7 @@ def check_parameter(name: str, value: Any) -> str | None:
     if name == "topics":
         for topic in value or []:
             try:
-                validate_full_topic_name(topic if topic.startswith("/") else "/" + topic)
+                validate_full_topic_name(absolute_topic(topic))
             except Exception as exc:  # noqa: BLE001 - report any invalid name
                 return f"topics: {exc}"
         return None
@@ -183,11 +190,7 @@ class RecordNode(StrictParameters, Node):
         return float(self.get_parameter(name).value)
 
     def _wanted(self) -> list[str]:
-        try:
-            topics = self.get_parameter("topics").value or []
-        except rclpy.exceptions.ParameterUninitializedException:
-            return []
-        return [t if t.startswith("/") else "/" + t for t in topics]
+        return topics_parameter(self)
 
     def _on_set_parameters(self, params: list[Parameter]) -> SetParametersResult:
         for p in params:
