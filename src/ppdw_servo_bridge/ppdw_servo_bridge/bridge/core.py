@@ -16,9 +16,10 @@ import math
 import time
 from collections.abc import Callable, Collection, Mapping, Sequence
 from enum import StrEnum
+from typing import Any
 
 from ppdw_servo_bridge.bridge.calibration import JointCalibration, SafetyLimiter
-from ppdw_servo_bridge.bridge.drivers import ServoDriver
+from ppdw_servo_bridge.bridge.drivers import DeviceQuery, ServoDriver
 from ppdw_servo_bridge.bridge.logutil import ThrottledLogger
 from ppdw_servo_bridge.bridge.transport import SerialTransport
 
@@ -228,30 +229,31 @@ class BridgeCore:
         """Angle (rad) each joint is commanded to after clamping (joints that are off omitted)."""
         return {n: self.joints[n].angle_rad(p) for n, p in self._targets_us.items() if p is not None}
 
-    def measured_angles(self) -> dict[str, float] | None:
-        """Angles read back from the controller (off channels omitted), or None if unavailable."""
-        query = self.driver.position_query([j.channel for j in self.joints.values()])
+    def _ask(self, query: DeviceQuery | None) -> Any:
+        """Send a driver's query and decode its reply; None if the driver has none, the port is closed
+        or the controller did not answer in time."""
         if query is None or not self.transport.is_open:
             return None
         reply = self.transport.query(query.request, query.reply_len)
         if reply is None:
             return None
         self._last_traffic_s = self._clock()
-        by_channel = query.decode(reply)
+        return query.decode(reply)
+
+    def measured_angles(self) -> dict[str, float] | None:
+        """Angles read back from the controller (off channels omitted), or None if unavailable."""
+        by_channel = self._ask(self.driver.position_query([j.channel for j in self.joints.values()]))
+        if by_channel is None:
+            return None
         return {
             n: j.angle_rad(p) for n, j in self.joints.items() if (p := by_channel.get(j.channel)) is not None
         }
 
     def poll_errors(self) -> list[str] | None:
         """Read (and clear) the controller's error register; None if unsupported or no answer."""
-        query = self.driver.error_query()
-        if query is None or not self.transport.is_open:
+        names = self._ask(self.driver.error_query())
+        if names is None:
             return None
-        reply = self.transport.query(query.request, query.reply_len)
-        if reply is None:
-            return None
-        self._last_traffic_s = self._clock()
-        names = query.decode(reply)
         if names:
             self.device_errors = names
             self.device_error_count += 1
