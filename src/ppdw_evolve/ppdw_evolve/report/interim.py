@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ppdw_evolve.report.type_share import TYPES, TypeShares
+from ppdw_evolve.report.type_share import END_LABELS, ENDS, TYPES, TypeShares
 
 STEP = 5
 """Generations between the rows of the interim tables (plus generation 0 and the latest)."""
@@ -46,7 +46,8 @@ def _m(x: float) -> str:
 
 def interim_lines(shares: TypeShares) -> list[str]:
     """Plain-text lines: the population's composition, completion and best fitness per type at every
-    STEP-th generation, when torso genomes vanished, and the seeds' best walkers so far by type."""
+    STEP-th generation, how each type's episodes ended in the last of them, when torso genomes
+    vanished, and the seeds' best walkers so far by type."""
     if not shares.seeds or not shares.committed.any():
         return ["no generation committed yet"]
     latest = [int(np.flatnonzero(c)[-1]) for c in shares.committed]
@@ -65,6 +66,11 @@ def interim_lines(shares: TypeShares) -> list[str]:
         cells += [_pct(ended[g, t, 0]) for t in range(len(TYPES))]
         cells += [_m(med[g, t]) for t in range(len(TYPES))]
         lines.append(f"{g} | " + " | ".join(cells))
+    g = _gens(shares)[-1]
+    lines += ["", f"how episodes ended in generation {g} (pooled over seeds):"]
+    for t, kind in enumerate(TYPES):
+        ends = ", ".join(f"{END_LABELS[e]} {_pct(ended[g, t, j])}" for j, e in enumerate(ENDS))
+        lines.append(f"{kind}: {ends}")
     torso = TYPES.index("torso")
     gone = shares.first_absent("torso")
     lost = sorted(g for g in gone.values() if g is not None)
