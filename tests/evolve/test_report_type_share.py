@@ -143,9 +143,8 @@ def test_interim_reading_of_the_tiny_run(db):
     assert [r.split(" | ")[0] for r in rows] == ["0", "1"]  # only generations every seed committed
     assert rows[0] == "0 | 38 % | 12 % | 38 % | 12 % | 33 % | 0 % | 67 % | 0 % | 0.50 | -1.00 | 1.00 | -1.00"
     i = lines.index("how episodes ended in generation 1 (pooled over seeds):")
-    assert lines[
-        i + 1 : i + 5
-    ] == [  # generation 1: torso crawled; hip 2 completed; knee 2 of 3; ankle 1 of 2
+    # generation 1: the torso genome crawled; both hip genomes completed; knee 2 of 3; ankle 1 of 2
+    assert lines[i + 1 : i + 5] == [
         "torso: completed 0 %, fall 0 %, crawl 100 %, stuck 0 %, unstable 0 %",
         "hip: completed 100 %, fall 0 %, crawl 0 %, stuck 0 %, unstable 0 %",
         "knee: completed 67 %, fall 33 %, crawl 0 %, stuck 0 %, unstable 0 %",
