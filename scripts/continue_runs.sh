@@ -5,7 +5,8 @@
 #
 # Run from the checkout whose archives should grow (the one you commit from). It
 #   1. clones this checkout to RUN_CLONE if that folder does not exist, else fast-forwards RUN_CLONE
-#      to this checkout's main (a clone with local commits of its own stops the script);
+#      to this checkout's main unless its run chain is still running (a clone with local commits of
+#      its own stops the script);
 #   2. starts `make replicate-converged` in RUN_CLONE in its own process group, in the background
 #      (it builds, rebuilds each database from results/archive/ if this machine lacks it, and resumes),
 #      logging to RUN_CLONE/results/converged/run.log;
@@ -21,18 +22,19 @@ INTERVAL=${2:-600}
 HERE=$(git rev-parse --show-toplevel)
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 
+alive() {  # alive NAME: the process group in $STATE/NAME.pgid still has a process
+	[ -s "$STATE/$1.pgid" ] && kill -0 -- "-$(cat "$STATE/$1.pgid")" 2>/dev/null
+}
+
+STATE="$RUN_CLONE/results/converged"
 if [ ! -d "$RUN_CLONE" ]; then
 	git clone -q "$HERE" "$RUN_CLONE"
-else
+elif ! alive run; then  # a running chain keeps the code it started with
 	git -C "$RUN_CLONE" pull -q --ff-only "$HERE" main
 fi
 RUN_CLONE=$(cd "$RUN_CLONE" && pwd)
 STATE="$RUN_CLONE/results/converged"
 mkdir -p "$STATE"
-
-alive() {  # alive NAME: the process group in $STATE/NAME.pgid still has a process
-	[ -s "$STATE/$1.pgid" ] && kill -0 -- "-$(cat "$STATE/$1.pgid")" 2>/dev/null
-}
 
 start() {  # start NAME DIR COMMAND...: COMMAND in DIR, in a new session (its own process group)
 	local name=$1 dir=$2

@@ -60,7 +60,11 @@ def test_starts_the_chain_and_the_loop_once_each_in_their_own_groups(checkout, t
         assert "run: started" in first.stdout and "archive_loop: started" in first.stdout
         assert all(group_alive(g) for g in pgids.values())
         assert os.getpgid(0) not in pgids.values()  # not in this test's group: a kill of theirs spares it
+        (checkout / "new.txt").write_text("y")  # new code upstream: the running chain's clone keeps its own
+        git(checkout, "add", "-A")
+        git(checkout, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "upstream")
         second = run_script(checkout, clone)
+        assert not (clone / "new.txt").exists()
         assert second.returncode == 0, second.stderr
         assert f"run: still running (process group {pgids['run']})" in second.stdout
         assert f"archive_loop: still running (process group {pgids['archive_loop']})" in second.stdout
@@ -72,10 +76,23 @@ def test_starts_the_chain_and_the_loop_once_each_in_their_own_groups(checkout, t
             time.sleep(0.2)
         assert (state / "run.log").read_text().count("chain started") == 1
         assert (state / "archive_loop.log").read_text() == f"loop {clone} -> {checkout} every 5 s\n"
+        stop(pgids["run"])  # the chain stopped (a session ended): the next call updates the clone first
+        third = run_script(checkout, clone)
+        assert third.returncode == 0, third.stderr
+        assert (clone / "new.txt").exists() and "run: started" in third.stdout
+        pgids["run"] = int((state / "run.pgid").read_text())
     finally:
         for g in pgids.values():
-            if group_alive(g):
-                os.killpg(g, signal.SIGTERM)
+            stop(g)
+
+
+def stop(pgid: int) -> None:
+    """SIGTERM the group and wait until it has gone."""
+    if group_alive(pgid):
+        os.killpg(pgid, signal.SIGTERM)
+    deadline = time.monotonic() + 10
+    while group_alive(pgid) and time.monotonic() < deadline:
+        time.sleep(0.05)
 
 
 def test_a_run_clone_with_commits_of_its_own_stops_it(checkout, tmp_path):
