@@ -5,14 +5,13 @@ definition as rosbag2 writes it), message encoding ``cdr``, channel metadata
 ``offered_qos_profiles`` and ``topic_type_hash``, and a ``rosbag2`` metadata record whose
 ``serialized_metadata`` YAML carries ``ros_distro`` (written when a file opens and again when it
 closes, as rosbag2 does). Chunks go straight to the OS (no user-space buffer), so after a
-``kill -9`` every completed chunk is in the file; ``mcap.reader`` reads such files and
+``kill -9`` every completed chunk is in the file (mcap.sink); ``mcap.reader`` reads such files and
 ``mcap.repair`` makes them complete again. Files are created exclusively: an existing file is
 never truncated (FileExistsError).
 """
 
 from __future__ import annotations
 
-import io
 import logging
 import os
 import threading
@@ -32,39 +31,13 @@ from ppdw_evolve.mcap.schema import (
     ros2msg_schema,
     type_description_hash,
 )
+from ppdw_evolve.mcap.sink import UnbufferedFile
 
 _LOG = logging.getLogger(__name__)
 
 LIBRARY = "ppdw_evolve.recorder (python mcap)"
 COMPRESSIONS = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}
 DEFAULT_ROS_DISTRO = "jazzy"  # the rclpy wheels here are Jazzy; ROS_DISTRO is unset in the venv
-
-
-class _UnbufferedFile:
-    """File sink without a user-space buffer: each chunk written reaches the OS at once."""
-
-    def __init__(self, path: Path) -> None:
-        self._raw = io.FileIO(path, "xb")  # exclusive: never truncate an existing file
-
-    def write(self, data: bytes) -> int:
-        view = memoryview(data)
-        while view:
-            written = self._raw.write(view)
-            view = view[written:]
-        return len(data)
-
-    def tell(self) -> int:
-        return self._raw.tell()
-
-    def flush(self) -> None:
-        """Nothing is buffered here."""
-
-    def fsync(self) -> None:
-        """Ask the OS to put the file on the disk (survives a power loss, not only a crash)."""
-        os.fsync(self._raw.fileno())
-
-    def close(self) -> None:
-        self._raw.close()
 
 
 @dataclass
@@ -135,7 +108,7 @@ class Recorder:
         self._topics: dict[str, _Topic] = {}
         self._paths: list[Path] = []
         self._file_stats: list[dict[str, int]] = []
-        self._sink: _UnbufferedFile | None = None
+        self._sink: UnbufferedFile | None = None
         self._writer: Writer | None = None
         self._schema_ids: dict[str, int] = {}
         self._channel_ids: dict[str, int] = {}
@@ -249,7 +222,7 @@ class Recorder:
     def _open_next(self) -> None:
         index = self._start_index + len(self._paths) if self._numbered else None
         path = part_path(self._output, index)
-        self._sink = _UnbufferedFile(path)
+        self._sink = UnbufferedFile(path)
         self._writer = Writer(
             self._sink,  # type: ignore[arg-type]
             chunk_size=self._chunk_size,
