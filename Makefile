@@ -176,8 +176,8 @@ bench: build
 	$(SETUP) && for b in bench/bench_*.py; do $(VPY) $$b || exit 1; done
 
 lint: $(VENV)/.stamp
-	$(VENV)/bin/ruff check src tests bench
-	$(VENV)/bin/ruff format --check src tests bench
+	$(VENV)/bin/ruff check src tests bench scripts
+	$(VENV)/bin/ruff format --check src tests bench scripts
 
 clean:
 	rm -rf ros_ws/build ros_ws/install ros_ws/log

@@ -36,7 +36,7 @@ from ppdw_sim.lifeline import die_with_parent
 
 REPO = Path(__file__).resolve().parents[1]
 DEMO_CONFIG = "configs/bottle_ppdw.yaml"
-DEMO_SIZE = ["-p", "seeds:=2", "-p", "generations:=6", "-p", "population:=12", "-p", "duration_s:=6.0"]  # x3 episodes: robust fitness
+DEMO_SIZE = ["-p", "seeds:=2", "-p", "generations:=6", "-p", "population:=12", "-p", "duration_s:=6.0"]  # fmt: skip  # x3 episodes: robust fitness
 KIT_GAIT = REPO / "configs" / "kit_gait" / "bottle_ppdw.json"  # make kit-gait
 INSTALL = REPO / "ros_ws" / "install"
 
@@ -77,7 +77,7 @@ def main() -> None:
     results, logs, reports = REPO / "results", REPO / "logs", REPO / "reports" / "demo"
     for old in [results / "demo.sqlite", results / "demo.sqlite-wal", results / "demo.sqlite-shm"]:
         old.unlink(missing_ok=True)
-    for d in (results / "demo_best", results / "demo_kit", logs / "demo", reports):  # nothing overwrites a log
+    for d in (results / "demo_best", results / "demo_kit", logs / "demo", reports):  # fmt: skip  # nothing overwrites a log
         shutil.rmtree(d, ignore_errors=True)
     port = live_port()
     print(f"\nlive view: ws://127.0.0.1:{port} while the evolution runs (Foxglove: Open connection > "
