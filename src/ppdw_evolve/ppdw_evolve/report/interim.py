@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ppdw_evolve.report.markdown import pct
 from ppdw_evolve.report.type_share import END_LABELS, ENDS, TYPES, TypeShares
 
 STEP = 5
@@ -28,7 +29,7 @@ def best_so_far(shares: TypeShares) -> list[tuple[int, str, float, int]]:
     generation and type in TYPES order on a tie); seeds with no committed generation are left out."""
     out = []
     for i, seed in enumerate(shares.seeds):
-        best = np.where(np.isfinite(shares.best[i]), shares.best[i], -np.inf)  # (generations, types)
+        best = _unset_lowest(shares.best[i])  # (generations, types)
         if not np.isfinite(best).any():
             continue
         g, t = np.unravel_index(int(np.argmax(best)), best.shape)
@@ -36,12 +37,13 @@ def best_so_far(shares: TypeShares) -> list[tuple[int, str, float, int]]:
     return out
 
 
-def _pct(x: float) -> str:
-    return "-" if not np.isfinite(x) else f"{100 * x:.0f} %"
-
-
 def _m(x: float) -> str:
     return "-" if not np.isfinite(x) else f"{x:.2f}"
+
+
+def _unset_lowest(best: np.ndarray) -> np.ndarray:
+    """``best`` with NaN (no genome of that type) as -inf, so argmax skips it."""
+    return np.where(np.isfinite(best), best, -np.inf)
 
 
 def interim_lines(shares: TypeShares) -> list[str]:
@@ -61,15 +63,16 @@ def interim_lines(shares: TypeShares) -> list[str]:
     ]  # fmt: skip
     mean, ended = shares.mean_share(), shares.end_share()
     med, _present = shares.median_best()
-    for g in _gens(shares):
-        cells = [_pct(mean[g, t]) for t in range(len(TYPES))]
-        cells += [_pct(ended[g, t, 0]) for t in range(len(TYPES))]
+    gens = _gens(shares)
+    for g in gens:
+        cells = [pct(mean[g, t]) for t in range(len(TYPES))]
+        cells += [pct(ended[g, t, 0]) for t in range(len(TYPES))]
         cells += [_m(med[g, t]) for t in range(len(TYPES))]
         lines.append(f"{g} | " + " | ".join(cells))
-    g = _gens(shares)[-1]
+    g = gens[-1]
     lines += ["", f"how episodes ended in generation {g} (pooled over seeds):"]
     for t, kind in enumerate(TYPES):
-        ends = ", ".join(f"{END_LABELS[e]} {_pct(ended[g, t, j])}" for j, e in enumerate(ENDS))
+        ends = ", ".join(f"{END_LABELS[e]} {pct(ended[g, t, j])}" for j, e in enumerate(ENDS))
         lines.append(f"{kind}: {ends}")
     torso = TYPES.index("torso")
     gone = shares.first_absent("torso")
@@ -89,7 +92,7 @@ def interim_lines(shares: TypeShares) -> list[str]:
         seed = shares.seeds[i]
         run = np.flatnonzero(shares.committed[i] & (share[i, :, torso] >= 0.5))
         lines.append(
-            f"seed {seed}: torso {_pct(share[i, latest[i], torso])} of generation {latest[i]} (>= 50 % in "
+            f"seed {seed}: torso {pct(share[i, latest[i], torso])} of generation {latest[i]} (>= 50 % in "
             f"{run.size} generations from {int(run[0])}); its best torso genome {_m(shares.best[i, latest[i], torso])} m"
         )
     best = best_so_far(shares)
@@ -100,7 +103,7 @@ def interim_lines(shares: TypeShares) -> list[str]:
         "best walkers so far by type: " + " / ".join(f"{t} {counts[t]}" for t in TYPES) + f" of {len(best)}",
         f"their fitness: median {_m(float(np.median(fitness)))} m, range {_m(fitness.min())}-{_m(fitness.max())} m",
     ]
-    t_best = np.where(np.isfinite(shares.best[:, :, torso]), shares.best[:, :, torso], -np.inf)
+    t_best = _unset_lowest(shares.best[:, :, torso])
     if np.isfinite(t_best).any():
         i, g = np.unravel_index(int(np.argmax(t_best)), t_best.shape)
         lines.append(

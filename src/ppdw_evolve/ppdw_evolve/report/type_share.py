@@ -99,9 +99,10 @@ def type_of_loci(loci: list[float], selector: int) -> str:
 
 
 def read_type_shares(path: str | Path) -> TypeShares:
-    """Count every committed individual of a single-actuator database by type and termination."""
+    """Count every committed individual of a single-actuator database by type and termination (one read
+    transaction: a run may be committing generations meanwhile)."""
     selector = [g.name for g in gene_table(data.SINGLE_ACTUATOR_BODY)].index(SELECTOR_LOCUS)
-    with ResultsStore.open_readonly(path) as store:
+    with ResultsStore.open_readonly(path) as store, store.read_snapshot():  # safe while a run writes
         body = store.run_info()["body"]
         if body != data.SINGLE_ACTUATOR_BODY:
             raise data.ReportError(
