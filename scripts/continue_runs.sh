@@ -26,14 +26,13 @@ alive() {  # alive NAME: the process group in $STATE/NAME.pgid still has a proce
 	[ -s "$STATE/$1.pgid" ] && kill -0 -- "-$(cat "$STATE/$1.pgid")" 2>/dev/null
 }
 
+RUN_CLONE=$(realpath -m "$RUN_CLONE")  # absolute, whether or not it exists yet
 STATE="$RUN_CLONE/results/converged"
 if [ ! -d "$RUN_CLONE" ]; then
 	git clone -q "$HERE" "$RUN_CLONE"
 elif ! alive run; then  # a running chain keeps the code it started with
 	git -C "$RUN_CLONE" pull -q --ff-only "$HERE" main
 fi
-RUN_CLONE=$(cd "$RUN_CLONE" && pwd)
-STATE="$RUN_CLONE/results/converged"
 mkdir -p "$STATE"
 
 start() {  # start NAME DIR COMMAND...: COMMAND in DIR, in a new session (its own process group)
@@ -48,6 +47,10 @@ start() {  # start NAME DIR COMMAND...: COMMAND in DIR, in a new session (its ow
 		setsid nohup "$@" >> "$STATE/$name.log" 2>&1 < /dev/null &  # setsid: its pid is its group's id
 		echo $! > "$STATE/$name.pgid"
 	)
+	for _ in $(seq 50); do  # until setsid has made the group (a kill by group id right away then works)
+		alive "$name" && break
+		sleep 0.1
+	done
 	echo "$name: started (process group $(cat "$STATE/$name.pgid"), log $STATE/$name.log)"
 }
 
