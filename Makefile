@@ -99,11 +99,12 @@ ABLATION_RUNS := exp2_no_stuck
 # (commit it), and on a clone without the database `make replicate-<run>` first rebuilds it from
 # that archive, then resumes (store/archive.py).
 ARCHIVE := results/archive
+# The shell words that rebuild run $(1)'s database from its archive when this clone has no database.
+restore_db = { [ -e $(CONVERGED)/$(1).sqlite ] || [ ! -e $(ARCHIVE)/$(1)/manifest.json ] || \
+	    $(EVOLVE)/archive restore --dir $(ARCHIVE)/$(1) --db $(CONVERGED)/$(1).sqlite; }
 define converged_run
 replicate-$(1): build
-	mkdir -p $(CONVERGED) && $(SETUP) && \
-	  { [ -e $(CONVERGED)/$(1).sqlite ] || [ ! -e $(ARCHIVE)/$(1)/manifest.json ] || \
-	    $(EVOLVE)/archive restore --dir $(ARCHIVE)/$(1) --db $(CONVERGED)/$(1).sqlite; } && \
+	mkdir -p $(CONVERGED) && $(SETUP) && $(call restore_db,$(1)) && \
 	  $(EVOLVE)/evolve --ros-args -p config:=configs/replicate_$(1).yaml \
 	  -p backend:=local -p workers:=$(CONVERGED_WORKERS) -p db:=$(CONVERGED)/$(1).sqlite -p export_dir:=$(CONVERGED)/$(1)_best \
 	  -p resume:=true
@@ -135,11 +136,14 @@ archive-converged: build
 	$(SETUP) && for r in $(CONVERGED_RUNS) $(ABLATION_RUNS); do [ ! -e $(CONVERGED)/$$r.sqlite ] || \
 	  $(EVOLVE)/archive append --db $(CONVERGED)/$$r.sqlite --dir $(ARCHIVE)/$$r || exit 1; done
 
+# Each report reads its run's database, rebuilt from the committed archive first on a clone without it.
 report-exp2_converged report-exp2_torso_pinned report-exp1b_active_converged $(addprefix report-,$(ABLATION_RUNS)): report-%: build
-	$(SETUP) && $(EVOLVE)/report --db $(CONVERGED)/$*.sqlite --out docs/replication/$* --workers 2
+	mkdir -p $(CONVERGED) && $(SETUP) && $(call restore_db,$*) && \
+	  $(EVOLVE)/report --db $(CONVERGED)/$*.sqlite --out docs/replication/$* --workers 2
 
 report-exp1_converged: build
-	$(SETUP) && $(EVOLVE)/report --db $(CONVERGED)/exp1_converged.sqlite \
+	mkdir -p $(CONVERGED) && $(SETUP) && $(call restore_db,exp1_converged) && \
+	  $(call restore_db,exp1b_active_converged) && $(EVOLVE)/report --db $(CONVERGED)/exp1_converged.sqlite \
 	  --active-db $(CONVERGED)/exp1b_active_converged.sqlite --out docs/replication/exp1_converged --workers 2
 
 # The paper-vs-runs table of docs/replication/README.md, from each run's summary.json (run after a report-*):

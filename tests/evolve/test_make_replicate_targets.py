@@ -31,6 +31,13 @@ def dry_run(target: str, results: Path) -> list[str]:
     return shlex.split(lines[0].split("&&")[-1])
 
 
+def restore_words(run: str, results: Path) -> str:
+    """The shell words that rebuild run's database from its committed archive if results lacks it."""
+    return (f"{{ [ -e {results}/{run}.sqlite ] || [ ! -e results/archive/{run}/manifest.json ] || "
+            f"ros_ws/install/ppdw_evolve/lib/ppdw_evolve/archive restore --dir results/archive/{run} "
+            f"--db {results}/{run}.sqlite; }}")  # fmt: skip
+
+
 @pytest.mark.parametrize("run", RUNS)
 def test_replicate_target_restores_its_archive_then_starts_or_resumes_its_config(run, tmp_path):
     words = dry_run(f"replicate-{run}", tmp_path)
@@ -43,10 +50,7 @@ def test_replicate_target_restores_its_archive_then_starts_or_resumes_its_config
     line = " ".join(
         next(x for x in out.replace("\\\n", " ").splitlines() if "/evolve --ros-args" in x).split()
     )
-    restore = (f"{{ [ -e {tmp_path}/{run}.sqlite ] || [ ! -e results/archive/{run}/manifest.json ] || "
-               f"ros_ws/install/ppdw_evolve/lib/ppdw_evolve/archive restore --dir results/archive/{run} "
-               f"--db {tmp_path}/{run}.sqlite; }} && ros_ws/install/ppdw_evolve/lib/ppdw_evolve/evolve")  # fmt: skip
-    assert restore in line
+    assert f"{restore_words(run, tmp_path)} && ros_ws/install/ppdw_evolve/lib/ppdw_evolve/evolve" in line
 
 
 @pytest.mark.parametrize("run", RUNS)
@@ -57,14 +61,19 @@ def test_archive_target_appends_the_runs_database_to_its_committed_archive(run, 
     assert line.endswith(f"/archive append --db {tmp_path}/{run}.sqlite --dir results/archive/{run}")
 
 
-def test_report_targets_read_each_runs_database_into_its_docs_folder(tmp_path):
+def test_report_targets_rebuild_each_runs_database_from_its_archive_then_read_it_into_its_docs_folder(
+    tmp_path,
+):
     for run in RUNS:
         out = subprocess.run(["make", "-n", f"report-{run}", f"CONVERGED={tmp_path}"], cwd=REPO,
                              capture_output=True, text=True, timeout=60, check=True).stdout  # fmt: skip
         line = " ".join(next(x for x in out.replace("\\\n", " ").splitlines() if "/report --db" in x).split())
         assert f"--db {tmp_path}/{run}.sqlite" in line and f"--out docs/replication/{run} " in line
+        report = line.index("/report --db")
+        assert 0 <= line.find(restore_words(run, tmp_path)) < report  # a fresh clone reports from the archive
         if run == "exp1_converged":  # Figs. 6-7's active-only walker: the exp1b run of the same budget
             assert f"--active-db {tmp_path}/exp1b_active_converged.sqlite" in line
+            assert 0 <= line.find(restore_words("exp1b_active_converged", tmp_path)) < report
 
 
 def test_replicate_converged_runs_exp2_and_its_torso_pinned_twin_first_and_archive_converged_covers_every_run(
