@@ -81,6 +81,7 @@ def test_counts_shares_and_endings_per_seed_and_generation(db):
     ]  # (2, -1), (-1, 3)
     assert present[2].tolist() == [0, 1, 0, 1] and med[2, 1:].tolist()[::2] == [2.0, 4.0]
     assert np.isnan(med[2, 0]) and np.isnan(med[2, 2])
+    assert s.first_partial() == 2  # seed 1 stopped after generation 1
     assert s.first_absent("torso") == {0: 2, 1: 1}
     assert s.first_absent("knee") == {0: 1, 1: None}
 
@@ -92,6 +93,7 @@ def test_section_writes_the_figure_csv_and_table(db, tmp_path):
     assert (tmp_path / "type_share.png").stat().st_size > 10_000
     assert "| 0 | 2 | 38 % (33 %) | 12 % (0 %) | 38 % (67 %) | 12 % (0 %) |" in text
     assert "| 2 | 1 | 0 % (-) | 75 % (67 %) | 0 % (-) | 25 % (100 %) |" in text
+    assert "Generation 2 is not yet committed by every seed (a run in progress)" in text
     assert "in 2 of 2 seeds (median generation 1.5); per seed: 0: 2, 1: 1." in text
     assert "| 0 | 0.50 (2) | -1.00 (1) | 1.00 (2) | -1.00 (1) |" in text  # median best fitness per type
     assert "| 2 | - (0) | 2.00 (1) | - (0) | 4.00 (1) |" in text
@@ -100,6 +102,21 @@ def test_section_writes_the_figure_csv_and_table(db, tmp_path):
     first = rows[0]
     assert (first["seed"], first["generation"], first["type"], first["genomes"]) == ("0", "0", "torso", "2")
     assert (first["completed"], first["fell"], first["crawled"]) == ("1", "1", "0")
+
+
+def test_only_a_run_in_progress_gets_the_partial_generations_note():
+    def shares(committed: list[list[bool]]) -> type_share.TypeShares:
+        c = np.array(committed)
+        n = len(type_share.TYPES)
+        return type_share.TypeShares(list(range(c.shape[0])), np.ones((*c.shape, n), dtype=np.int64),
+                                     np.zeros((*c.shape, n, len(type_share.ENDS)), dtype=np.int64), c,
+                                     np.zeros((*c.shape, n)))  # fmt: skip
+
+    done = shares([[True, True, True], [True, True, True]])
+    assert done.first_partial() is None and type_share.partial_note(done) == ""
+    running = shares([[True, True, True, True], [True, True, False, False]])
+    assert running.first_partial() == 2
+    assert type_share.partial_note(running).startswith(" Generations 2-3 are not yet committed by every seed")
 
 
 def test_other_bodies_have_no_section_and_a_clear_error(tmp_path):

@@ -144,18 +144,25 @@ def type_share_figure(shares, path: Path) -> Path:
     top = fig.add_subplot(grid[0, :])
     g = np.arange(shares.generations)
     share, mean, ended = shares.share(), shares.mean_share(), shares.end_share()
+    first = shares.first_partial()  # a run in progress: from here on some seeds have not committed
+    end = shares.generations if first is None else first
+    whole, some = np.where(g < end, 1.0, np.nan), np.where(g >= end - 1, 1.0, np.nan)  # joined at end - 1
     for t, kind in enumerate(TYPES):
         for i in range(len(shares.seeds)):
             top.plot(g, share[i, :, t], color=COLOURS[kind], lw=0.4, alpha=0.35)
-        top.plot(g, mean[:, t], color=COLOURS[kind], lw=2, label=kind)
+        top.plot(g, mean[:, t] * whole, color=COLOURS[kind], lw=2, label=kind)
+        if first is not None:
+            top.plot(g, mean[:, t] * some, color=COLOURS[kind], lw=1.2, ls="--")
     top.set_ylim(0, 1)
     top.xaxis.set_major_locator(MaxNLocator(integer=True))
     top.set_xlabel("generation")
     top.set_ylabel("share of the population")
     top.set_title(f"share of each actuated type per generation ({len(shares.seeds)} seeds)", fontsize=9)
     top.legend(fontsize=7, ncol=len(TYPES))
+    axes = [top]
     for t, kind in enumerate(TYPES):
         ax = fig.add_subplot(grid[1, t])
+        axes.append(ax)
         parts = np.nan_to_num(ended[:, t, :])
         ax.stackplot(g, parts.T, colors=[END_COLOURS[e] for e in ENDS], labels=[END_LABELS[e] for e in ENDS])
         ax.set_ylim(0, 1)
@@ -166,6 +173,20 @@ def type_share_figure(shares, path: Path) -> Path:
         if t == 0:
             ax.set_ylabel("share of the type's episodes", fontsize=7)
     fig.axes[-1].legend(fontsize=6, loc="lower right")
+    if (
+        first is not None
+    ):  # shade the generations not every seed has committed (their means are of fewer seeds)
+        for ax in axes:  # behind the lines on top, over the filled end shares below
+            ax.axvspan(
+                first - 0.5,
+                shares.generations - 1,
+                color="0.85",
+                alpha=0.6,
+                lw=0,
+                zorder=0 if ax is top else 3,
+            )
+        top.set_title(top.get_title() + f"; shaded: generations {first}-{shares.generations - 1}, not every "
+                      "seed yet (dashed: mean of fewer seeds)", fontsize=8)  # fmt: skip
     return _save(fig, path)
 
 

@@ -61,6 +61,12 @@ class TypeShares:
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(self.committed[:, :, None], self.counts / total, np.nan)
 
+    def first_partial(self) -> int | None:
+        """The first generation some seed has not committed yet (a run in progress), None if every seed has
+        committed every generation column."""
+        partial = np.flatnonzero(~self.committed.all(axis=0))
+        return int(partial[0]) if partial.size else None
+
     def mean_share(self) -> np.ndarray:
         """(generations, types): the share averaged over the seeds that committed the generation."""
         with np.errstate(invalid="ignore"):
@@ -145,6 +151,17 @@ def write_csv(shares: TypeShares, path: Path) -> Path:
     return path
 
 
+def partial_note(shares: TypeShares) -> str:
+    """For a run in progress, which generations' means are of fewer seeds (shaded in the figure), else ""."""
+    first = shares.first_partial()
+    if first is None:
+        return ""
+    last = shares.generations - 1
+    which = f"Generation {first} is" if first == last else f"Generations {first}-{last} are"
+    return (f" {which} not yet committed by every seed (a run in progress): shaded in the figure, their "
+            "means (dashed) are of fewer seeds (the table's seeds column).")  # fmt: skip
+
+
 def section(run: data.RunData, out: Path) -> list[str]:
     """The report's section: figure, a table at milestone generations and when the torso type vanished."""
     head = ["## Share of each actuated type per generation", ""]
@@ -172,7 +189,7 @@ def section(run: data.RunData, out: Path) -> list[str]:
         "how its episode ended. Top: each type's share of the population per generation (thick: mean over seeds; "
         "thin: each seed). Below, one panel per type: of that type's episodes (pooled over seeds), the share that "
         "completed, fell, crawled (a trunk link on the ground) or got stuck. Per seed and generation: "
-        "[type_share.csv](type_share.csv).", "",
+        "[type_share.csv](type_share.csv)." + partial_note(shares), "",
         md.image("type_share.png", "share of each actuated type per generation"), "",
         md.table(["generation", "seeds", *[f"{t}: share (completed)" for t in TYPES]], rows), "",
         f"Torso genomes vanish from the population (first generation without one) in {len(lost)} of "
