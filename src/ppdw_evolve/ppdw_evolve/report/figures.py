@@ -173,18 +173,12 @@ def type_share_figure(shares, path: Path) -> Path:
         if t == 0:
             ax.set_ylabel("share of the type's episodes", fontsize=7)
     fig.axes[-1].legend(fontsize=6, loc="lower right")
-    if (
-        first is not None
-    ):  # shade the generations not every seed has committed (their means are of fewer seeds)
-        for ax in axes:  # behind the lines on top, over the filled end shares below
-            ax.axvspan(
-                first - 0.5,
-                shares.generations - 1,
-                color="0.85",
-                alpha=0.6,
-                lw=0,
-                zorder=0 if ax is top else 3,
-            )
+    # shade the generations not every seed has committed (their means are of fewer seeds): behind the
+    # lines on top, over the filled end shares below
+    if first is not None:
+        for ax in axes:
+            z = 0 if ax is top else 3
+            ax.axvspan(first - 0.5, shares.generations - 1, color="0.85", alpha=0.6, lw=0, zorder=z)
         top.set_title(top.get_title() + f"; shaded: generations {first}-{shares.generations - 1}, not every "
                       "seed yet (dashed: mean of fewer seeds)", fontsize=8)  # fmt: skip
     return _save(fig, path)
