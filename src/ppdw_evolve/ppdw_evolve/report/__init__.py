@@ -7,6 +7,7 @@
 * ``figures``: the figures (matplotlib, Agg backend).
 * ``markdown``: number formatting and the Markdown tables.
 * ``robustness``: each seed's best walker re-evaluated under perturbed physics.
+* ``selection_conditions``: the convergence checks beside the time-step scales a walker was selected at.
 * ``trials``: the sim-versus-real section (measured runs of built walkers).
 * ``build_plan``: a bottle walker's build plan (front and side views), drawn by ``export``.
 * ``build``: ``report.md`` (+ HTML, PNGs, GIF, URDF) from all of the above.

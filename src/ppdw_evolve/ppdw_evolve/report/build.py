@@ -25,6 +25,7 @@ from ppdw_evolve.report import (
     passive_swing,
     robust_fitness,
     selection,
+    selection_conditions,
     tables,
     trials,
     type_share,
@@ -316,7 +317,7 @@ def build_report(
     results = None
     if rep is not None:
         conv_lines, results = _convergence(run, out, rep, opt)
-        lines += _robustness(run, out, rep) + conv_lines
+        lines += _robustness(run, out, rep) + conv_lines + selection_conditions.section(run, results)
     lines += trials.section(db)
     summary = goals.summary(run, results)
     goals.write(summary, out)
