@@ -103,6 +103,15 @@ def test_drift_correlation_ranks_distance_from_the_check_against_ln_kept(check_r
     assert n == 4 and rho == pytest.approx(spearman(xs, ys))
 
 
+def test_a_check_that_ended_early_says_how_in_the_table():
+    walkers = [SimpleNamespace(seed=0, result=result(0.98, 0.7))]
+    wc = study(0, 1.0, 0.9)
+    wc.runs[(OWN, 0.5)]["terminated"] = "crawled"
+    (row,) = sc.rows(walkers, [wc], OWN)
+    assert row.ended == {"own": "crawled", "other": None} and row.keeps["own"] is False
+    assert "| 0 | 0.98 | 100 % (crawled) | no | 0.70 | 90 % | yes | no |" in sc.table([row], OTHER)
+
+
 def test_a_check_that_lost_everything_is_left_out_of_the_correlation():
     walkers = [SimpleNamespace(seed=s, result=result(0.6, 0.9)) for s in range(4)]
     studies = [study(s, k, 1.0) for s, k in enumerate((1.0, 0.9, 0.0, -0.5))]

@@ -64,6 +64,7 @@ class CheckRow:
     drawn: dict[str, float | None]  # side -> closest drawn scale
     kept: dict[str, float | None]  # side -> distance kept at the check (fraction of nominal)
     keeps: dict[str, bool | None]  # side -> the check passed (None: it could not run)
+    ended: dict[str, str | None]  # side -> the check episode's termination (None: completed or not run)
     converged: bool | None
 
 
@@ -84,6 +85,7 @@ def rows(
             drawn={s: closest(scales[s], CHECKED_SCALE[s]) for s in CHECKED_SCALE},
             kept={"own": wc.kept(own_engine, conv.HALF), "other": wc.kept(wc.other, 1.0)},
             keeps={s: conv.keeps(wc.nominal, runs[s]) for s in CHECKED_SCALE},
+            ended={s: (runs[s] or {}).get("terminated") for s in CHECKED_SCALE},
             converged=wc.converged,
         ))  # fmt: skip
     return out
@@ -125,12 +127,19 @@ def _verdict(v: bool | None) -> str:
     return {True: "yes", False: "no", None: "-"}[v]
 
 
+def _kept_cell(r: CheckRow, side: str) -> str:
+    """'98 %', or '100 % (crawled)' for a check episode that ended early."""
+    text = md.pct(r.kept[side])
+    return f"{text} ({r.ended[side]})" if r.ended[side] else text
+
+
 def table(check_rows: Sequence[CheckRow], other: str) -> str:
-    """Markdown: seed, drawn own / other scale, dt/2 kept and passed, other-engine kept and passed, converged."""
+    """Markdown: seed, drawn own / other scale, dt/2 kept (and how it ended) and passed, the same for the
+    other engine, converged."""
     head = ["seed", "drawn own-engine scale", "dt/2 kept", "dt/2 passed",
             f"drawn {other} scale", f"{other} at dt kept", f"{other} passed", "converged"]  # fmt: skip
-    body = [[str(r.seed), md.fmt(r.drawn["own"], 2), md.pct(r.kept["own"]), _verdict(r.keeps["own"]),
-             md.fmt(r.drawn["other"], 2), md.pct(r.kept["other"]), _verdict(r.keeps["other"]),
+    body = [[str(r.seed), md.fmt(r.drawn["own"], 2), _kept_cell(r, "own"), _verdict(r.keeps["own"]),
+             md.fmt(r.drawn["other"], 2), _kept_cell(r, "other"), _verdict(r.keeps["other"]),
              _verdict(r.converged)] for r in check_rows]  # fmt: skip
     return md.table(head, body)
 
