@@ -225,7 +225,8 @@ def _pct(wc: WalkerConvergence, engine: str, factor: float) -> str:
     return f"{text} ({run['terminated']})" if run.get("terminated") else text
 
 
-def _verdict(v: bool | None) -> str:
+def verdict(v: bool | None) -> str:
+    """'yes', 'no' or '-' (could not be judged)."""
     return {True: "yes", False: "no", None: "-"}[v]
 
 
@@ -242,7 +243,7 @@ def summary_table(results: Sequence[WalkerConvergence], skipped: Sequence[str] =
             else f"{d:.3f}" + (f" ({wc.nominal['terminated']})" if wc.nominal.get("terminated") else "")
         )
         cells = [w.name, w.engine, f"{w.timestep_s:g}", dist, _pct(wc, w.engine, HALF),
-                 f"{_pct(wc, wc.other, 1.0)} ({wc.other})", _verdict(wc.converged)]  # fmt: skip
+                 f"{_pct(wc, wc.other, 1.0)} ({wc.other})", verdict(wc.converged)]  # fmt: skip
         lines.append("| " + " | ".join(cells) + " |")
     for name in skipped:
         lines.append(f"| {name} | - | - | stored best did not complete | - | - | no |")
