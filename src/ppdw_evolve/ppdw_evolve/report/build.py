@@ -306,6 +306,7 @@ def build_report(
     lines += (
         _fig4(run, out)
         + robust_fitness.section(run)
+        + robust_fitness.nominal_lines(run)
         + _tables678(run, opt.top)
         + figs67.section(run, active, out)
         + passive_swing.section(run)

@@ -5,12 +5,24 @@ from the stored results (no re-simulation): the nominal episode's fitness, the w
 mean over the generation's conditions, how many conditions the walker completed, and the kinds of
 the condition it did worst in. ``fitness`` elsewhere in the report is what the GA selected on
 (``ga.fitness``).
+
+:func:`nominal_lines` adds how often that selection left the nominal episode behind: over each
+seed's best genome of every generation, the share whose nominal episode (run, but not part of a
+worst-case or mean fitness) ended early or went less than 70 % as far as the selected fitness.
 """
 
 from __future__ import annotations
 
+import statistics
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+
 from ppdw_evolve.report import data
 from ppdw_evolve.report import markdown as md
+from ppdw_evolve.store.results import ResultsStore
+
+NOMINAL_KEPT_MIN = 0.70
+"""A generation's best 'leaves its nominal episode behind' below this fraction of its selected fitness."""
 
 HEAD = [
     "seed", "generation", "nominal fitness (m)", "worst-case fitness (m)", "mean fitness (m)",
@@ -59,4 +71,55 @@ def section(run: data.RunData) -> list[str]:
         f"{1 + pert.conditions} episodes per genome): {kinds}. Per seed's best walker, from the stored "
         "results:", "",
         md.table(HEAD, rows(run)), "",
+    ]  # fmt: skip
+
+
+@dataclass(frozen=True)
+class NominalGap:
+    """Generation bests with a positive selected fitness, and how their nominal episode did."""
+
+    bests: int  # generation bests with a positive selected fitness
+    nominal_ended: int  # ... whose nominal episode ended early (fall, crawl, stuck, unstable)
+    nominal_below: int  # ... completed, but nominal fitness < NOMINAL_KEPT_MIN x selected fitness
+    median_ratio: float | None  # median nominal / selected fitness over the completed ones
+
+
+def nominal_gap(results: Iterable[Mapping]) -> NominalGap:
+    """Count over stored robust results (each with ``fitness``, ``nominal_fitness``, ``terminated``, the
+    nominal episode's termination); results with a selected fitness <= 0 are left out."""
+    n = ended = below = 0
+    ratios = []
+    for r in results:
+        f, nominal = data.finite(r.get("fitness")), data.finite(r.get("nominal_fitness"))
+        if f is None or f <= 0:
+            continue
+        n += 1
+        if r.get("terminated") is not None or nominal is None:
+            ended += 1
+            continue
+        ratios.append(nominal / f)
+        below += nominal < NOMINAL_KEPT_MIN * f
+    return NominalGap(n, ended, below, statistics.median(ratios) if ratios else None)
+
+
+def read_nominal_gap(path: str) -> NominalGap:
+    """:func:`nominal_gap` over each seed's best genome of every committed generation of a database."""
+    with ResultsStore.open_readonly(path) as store, store.read_snapshot():  # safe while a run writes
+        return nominal_gap(r for _seed, _gen, r in store.generation_best_results())
+
+
+def nominal_lines(run: data.RunData) -> list[str]:
+    """The paragraph (module doc); [] for a run that selects on the nominal episode or has no perturbations."""
+    if run.config.perturbations is None or run.config.ga.fitness == "nominal":
+        return []
+    g = read_nominal_gap(run.path)
+    if not g.bests:
+        return []
+    ratio = "-" if g.median_ratio is None else f"{g.median_ratio:.2f}"
+    return [
+        f"The nominal episode is run but is not part of the {run.config.ga.fitness} fitness. Over each seed's "
+        f"best genome of every generation ({g.bests} with a positive selected fitness), it ended early in "
+        f"{g.nominal_ended} ({md.pct(g.nominal_ended / g.bests)}) and went less than {md.pct(NOMINAL_KEPT_MIN)} as "
+        f"far as the selected fitness in {g.nominal_below} more ({md.pct(g.nominal_below / g.bests)}); the "
+        f"median nominal / selected fitness of the ones that completed: {ratio}.", "",
     ]  # fmt: skip

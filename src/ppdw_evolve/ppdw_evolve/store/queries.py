@@ -103,6 +103,17 @@ class ResultsQueries:
             f"{sql} WHERE generation IN ({', '.join('?' * len(wanted))}) ORDER BY 1, 2, 3", wanted
         )
 
+    def generation_best_results(self) -> Iterator[tuple[int, int, dict]]:
+        """``(seed, generation, result)`` of each committed generation's best individual (highest fitness;
+        ties: lowest index), in key order."""
+        rows = self._conn.execute(
+            "SELECT seed, generation, result FROM (SELECT seed, generation, result, ROW_NUMBER() OVER "
+            "(PARTITION BY seed, generation ORDER BY fitness DESC, idx ASC) AS rank FROM individual) "
+            "WHERE rank = 1 ORDER BY seed, generation"
+        )
+        for seed, generation, result in rows:
+            yield seed, generation, json.loads(result)
+
     def ga_state(self, seed: int, generation: int) -> dict | None:
         """The GA state stored with a generation, None if there is none."""
         row = self._conn.execute(
