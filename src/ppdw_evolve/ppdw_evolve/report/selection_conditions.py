@@ -83,7 +83,7 @@ def rows(
         out.append(CheckRow(
             seed=w.seed,
             drawn={s: closest(scales[s], CHECKED_SCALE[s]) for s in CHECKED_SCALE},
-            kept={"own": wc.kept(own_engine, conv.HALF), "other": wc.kept(wc.other, 1.0)},
+            kept={s: conv.kept(wc.nominal, runs[s]) for s in CHECKED_SCALE},
             keeps={s: conv.keeps(wc.nominal, runs[s]) for s in CHECKED_SCALE},
             ended={s: (runs[s] or {}).get("terminated") for s in CHECKED_SCALE},
             converged=wc.converged,
