@@ -133,7 +133,7 @@ def test_study_plumbing_with_a_fake_simulator(monkeypatch):
     assert conv.summary_line([only, sweep, rb]) == "converged: 2 of 3 best walkers"
     assert conv.summary_line([only], extra_not_converged=2) == "converged: 1 of 3 best walkers"
     table = conv.summary_table([only], skipped=["seed 7"])
-    assert "| a | pybullet | 0.01 | 1.000 | 90% | 110% (mujoco) | yes |" in table
+    assert "| a | pybullet | 0.01 | 1.000 | 90 % | 110 % (mujoco) | yes |" in table
     assert "| seed 7 |" in table and table.rstrip().endswith("| no |")
     with pytest.raises(ValueError, match="unknown physics engine"):
         conv.run_study([a], engines=("ode",))

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from ppdw_sim.engines import ENGINE_NAMES, other_engine
 from ppdw_sim.experiment.config import ConfigError, config_from_dict
 
+from ppdw_evolve.report import markdown as md
 from ppdw_evolve.report.robustness import run_variants
 
 KEPT_MIN = 0.70
@@ -217,12 +218,15 @@ def summary_line(results: Sequence[WalkerConvergence], extra_not_converged: int 
     return f"converged: {n} of {len(results) + extra_not_converged} best walkers"
 
 
+def kept_cell(kept: float | None, terminated: str | None) -> str:
+    """A kept fraction as a table cell: '98 %', '100 % (crawled)' for an episode that ended early, '-'."""
+    text = md.pct(kept)
+    return f"{text} ({terminated})" if terminated else text
+
+
 def _pct(wc: WalkerConvergence, engine: str, factor: float) -> str:
-    run, k = wc.run(engine, factor), wc.kept(engine, factor)
-    if run is None:
-        return "-"
-    text = "-" if k is None else f"{k:.0%}"
-    return f"{text} ({run['terminated']})" if run.get("terminated") else text
+    run = wc.run(engine, factor)
+    return "-" if run is None else kept_cell(wc.kept(engine, factor), run.get("terminated"))
 
 
 def verdict(v: bool | None) -> str:
@@ -262,7 +266,7 @@ def sweep_table(results: Sequence[WalkerConvergence]) -> str:
             cells = [wc.walker.name, e, dt_label(f), f"{timestep(wc.walker, f):g}",
                      "-" if r.get("distance_m") is None else f"{r['distance_m']:.3f}",
                      "-" if v is None else f"{v:.4f}", r.get("terminated") or "-",
-                     "-" if k is None else f"{k:.0%}"]  # fmt: skip
+                     md.pct(k)]  # fmt: skip
             lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

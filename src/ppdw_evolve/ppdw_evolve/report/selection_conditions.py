@@ -123,19 +123,13 @@ def drift_correlation(check_rows: Sequence[CheckRow], side: str) -> tuple[float 
     return spearman(xs, ys), len(xs)
 
 
-def _kept_cell(r: CheckRow, side: str) -> str:
-    """'98 %', or '100 % (crawled)' for a check episode that ended early."""
-    text = md.pct(r.kept[side])
-    return f"{text} ({r.ended[side]})" if r.ended[side] else text
-
-
 def table(check_rows: Sequence[CheckRow], other: str) -> str:
     """Markdown: seed, drawn own / other scale, dt/2 kept (and how it ended) and passed, the same for the
     other engine, converged."""
     head = ["seed", "drawn own-engine scale", "dt/2 kept", "dt/2 passed",
             f"drawn {other} scale", f"{other} at dt kept", f"{other} passed", "converged"]  # fmt: skip
-    body = [[str(r.seed), md.fmt(r.drawn["own"], 2), _kept_cell(r, "own"), conv.verdict(r.keeps["own"]),
-             md.fmt(r.drawn["other"], 2), _kept_cell(r, "other"), conv.verdict(r.keeps["other"]),
+    body = [[str(r.seed), md.fmt(r.drawn["own"], 2), conv.kept_cell(r.kept["own"], r.ended["own"]), conv.verdict(r.keeps["own"]),
+             md.fmt(r.drawn["other"], 2), conv.kept_cell(r.kept["other"], r.ended["other"]), conv.verdict(r.keeps["other"]),
              conv.verdict(r.converged)] for r in check_rows]  # fmt: skip
     return md.table(head, body)
 
