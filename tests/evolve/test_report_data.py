@@ -131,6 +131,11 @@ def test_exploit_flag_and_ranking():
     assert t10["knee"]["walked"] == 2
     assert t10["knee"]["efficiency_kj_per_m"] == pytest.approx(6.0 / 3.0)  # 6 cycles x 1 kJ / 3 m
     assert {p["seed"] for p in fig12_points(ws)} == {1, 2, 3}
+    # a robust run: fitness is the worst perturbed world, so the fittest can have fallen nominally
+    robust_fell = Walker(4, 0, 0, loci, {**fell.result, "fitness": 9.0}, spec)
+    assert table10([robust_fell, ok2])["knee"]["seed"] == 2  # the completed walker, though less fit
+    only_fell = table10([robust_fell])["knee"]
+    assert only_fell["seed"] == 4 and only_fell["fell"] and only_fell["efficiency_kj_per_m"] is None
 
 
 def test_damper_shortfall_counts_the_steps_a_damper_delivers_less_than_half_of_c_v():

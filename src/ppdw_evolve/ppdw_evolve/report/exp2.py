@@ -23,6 +23,9 @@ def table10(walkers: Sequence[Walker]) -> dict[str, dict]:
     ``efficiency_kj_per_m`` = energy_kj / distance_m (equals efficiency_paper_j_per_m / 1000);
     ``energy_25nm_kj`` / ``efficiency_25nm_kj_per_m``: the same with the paper's assumed 25 N m torque.
     Exploits (``Walker.exploit``) are counted in ``seeds`` and ``exploits`` but never chosen as the best.
+    The best is a walker whose nominal episode completed, if the type has one: a robust run's fitness is
+    its worst perturbed world, so its highest-fitness walker can have fallen in the nominal episode whose
+    distance and energy the row reports.
     """
     out: dict[str, dict] = {}
     for t in paper.TABLE10_TYPES:
@@ -31,7 +34,7 @@ def table10(walkers: Sequence[Walker]) -> dict[str, dict]:
                      "exploits": [w.seed for w in group if w.exploit], "seed": None,
                      "distance_m": None, "fell": None, "energy_kj": None, "efficiency_kj_per_m": None,
                      "energy_25nm_kj": None, "efficiency_25nm_kj_per_m": None}  # fmt: skip
-        pool = [w for w in group if not w.exploit]
+        pool = [w for w in group if w.plausible_walker] or [w for w in group if not w.exploit]
         if pool:
             best = max(pool, key=lambda w: (w.fitness, finite(w.result.get("distance_m")) or -math.inf))
             d = finite(best.result.get("distance_m"))
