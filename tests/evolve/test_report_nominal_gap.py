@@ -76,3 +76,24 @@ def test_the_report_line_says_it_and_is_absent_where_it_does_not_apply(db):
     assert rf.nominal_lines(SimpleNamespace(config=config_from_dict(d), path=str(db))) == []
     plain = load_config(REPO / "configs" / "exp2_single_actuator.yaml")
     assert rf.nominal_lines(SimpleNamespace(config=plain, path=str(db))) == []
+
+
+def test_ended_by_rank_sets_apart_each_seeds_fittest_and_last_generation_bests(db):
+    with ResultsStore.open_readonly(db) as store:
+        bests = list(store.generation_best_results())
+    # seed 0: 3.0 (gen 1, last, completed) is its fittest, 2.0 (gen 0) the rest; seed 1: 4.0 (gen 1, last,
+    # fell) is its only positive best (-0.5 in gen 0 is not counted)
+    assert rf.ended_by_rank(bests, top_k=1) == rf.EndedByRank(top=(1, 2), rest=(0, 1), last=(1, 2))
+    assert rf.ended_by_rank(bests, top_k=5) == rf.EndedByRank(top=(1, 3), rest=(0, 0), last=(1, 2))
+
+
+def test_ended_by_rank_breaks_fitness_ties_by_the_earlier_generation():
+    rows = [(0, 0, robust(2.0, -1.0, "fell")), (0, 1, robust(2.0, 2.0)), (0, 2, robust(-1.0, -1.0, "stuck"))]
+    # the tie at 2.0: generation 0 (fell) is the fittest; the last generation (2) has no positive best
+    assert rf.ended_by_rank(rows, top_k=1) == rf.EndedByRank(top=(1, 1), rest=(0, 1), last=(0, 0))
+
+
+def test_the_report_line_counts_the_fittest_apart(db):
+    text = "\n".join(rf.nominal_lines(SimpleNamespace(config=CONFIG, path=str(db))))
+    assert "ended early in 1 of 3 (33 %) of each seed's 5 fittest generation bests" in text
+    assert "in 0 of 0 (-) of the others and in 1 of 2 (50 %) of each seed's last generation's best." in text
