@@ -70,7 +70,8 @@ class Walker:
 
     @property
     def fitness(self) -> float:
-        """Fitness (m; -1 for a terminated episode)."""
+        """Fitness the GA selected on (m): the nominal distance, or in a robust run ``ga.fitness`` of the
+        perturbed worlds (worst case or mean); -1 when that world was terminated."""
         return float(self.result["fitness"])
 
     @property
