@@ -195,6 +195,11 @@ def test_interim_reading_names_the_seeds_torso_genomes_took_over():
             "its best torso genome 0.50 m") in lines  # fmt: skip
     assert interim.best_so_far(s) == [(7, "torso", 0.5, 2), (8, "ankle", 0.4, 0)]
     assert "best walkers so far by type: torso 1 / hip 0 / knee 0 / ankle 1 of 2" in lines
+    # seed 7: best of any type per generation 0.4 / 0.3 / 0.5 -> so far 0.4, 0.4, 0.5;
+    # seed 8: 0.4 each generation (ankle); generation 1 has no torso genome, and that is no -inf
+    np.testing.assert_allclose(interim.seed_best_so_far(s), [[0.4, 0.4, 0.5], [0.4, 0.4, 0.4]])
+    i = lines.index("each seed's best genome so far (any type): median [range] over the seeds (m)")
+    assert lines[i + 1 : i + 4] == ["0: 0.40 [0.40-0.40]", "2: 0.45 [0.40-0.50]", ""]  # every STEP-th + last
     assert interim.interim_lines(
         type_share.TypeShares([], counts[:0], ends[:0], np.ones((0, 3), bool), best[:0])
     ) == ["no generation committed yet"]

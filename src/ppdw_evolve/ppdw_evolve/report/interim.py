@@ -37,6 +37,15 @@ def best_so_far(shares: TypeShares) -> list[tuple[int, str, float, int]]:
     return out
 
 
+def seed_best_so_far(shares: TypeShares) -> np.ndarray:
+    """(seeds, generations): each seed's best fitness (m) of any type up to and including each
+    generation (what its fitness curve's best-so-far is); NaN before its first committed generation
+    and after its last. Comparable across runs, pinned or not, where a type's median best is not."""
+    best = _unset_lowest(shares.best).max(axis=2)
+    so_far = np.maximum.accumulate(best, axis=1)
+    return np.where(shares.committed & np.isfinite(so_far), so_far, np.nan)
+
+
 def _m(x: float) -> str:
     return "-" if not np.isfinite(x) else f"{x:.2f}"
 
@@ -74,6 +83,12 @@ def interim_lines(shares: TypeShares) -> list[str]:
     for t, kind in enumerate(TYPES):
         ends = ", ".join(f"{END_LABELS[e]} {pct(ended[g, t, j])}" for j, e in enumerate(ENDS))
         lines.append(f"{kind}: {ends}")
+    so_far = seed_best_so_far(shares)
+    lines += ["", "each seed's best genome so far (any type): median [range] over the seeds (m)"]
+    lines += [
+        f"{g}: {_m(float(np.median(so_far[:, g])))} [{_m(float(so_far[:, g].min()))}-{_m(float(so_far[:, g].max()))}]"
+        for g in gens
+    ]
     torso = TYPES.index("torso")
     gone = shares.first_absent("torso")
     lost = sorted(g for g in gone.values() if g is not None)
