@@ -91,7 +91,8 @@ CONVERGED_RUNS := exp2_converged exp2_torso_pinned exp1_converged exp1b_active_c
 # exp2's early generations without the stuck rule (docs/replication/README.md):
 ABLATION_RUNS := exp2_no_stuck
 .PHONY: replicate-converged $(addprefix replicate-,$(CONVERGED_RUNS) $(ABLATION_RUNS)) $(addprefix report-,$(CONVERGED_RUNS) $(ABLATION_RUNS)) \
-  $(addprefix archive-,$(CONVERGED_RUNS) $(ABLATION_RUNS)) $(addprefix interim-,$(CONVERGED_RUNS) $(ABLATION_RUNS))
+  $(addprefix archive-,$(CONVERGED_RUNS) $(ABLATION_RUNS)) $(addprefix interim-,$(CONVERGED_RUNS) $(ABLATION_RUNS)) \
+  $(addprefix stuck-window-,$(CONVERGED_RUNS) $(ABLATION_RUNS))
 
 #
 # A machine keeps no files between working sessions, so these runs live in git as well: `make
@@ -117,6 +118,12 @@ archive-$(1): build
 interim-$(1): build
 	$(SETUP) && if [ -e $(CONVERGED)/$(1).sqlite ]; then $(VPY) scripts/interim_reading.py --db $(CONVERGED)/$(1).sqlite; \
 	  else $(VPY) scripts/interim_reading.py --archive $(ARCHIVE)/$(1); fi
+
+# Would another stuck window have ended the genomes selection favoured (scripts/stuck_window_check.py)?
+# e.g. make stuck-window-exp2_converged STUCK_ARGS="--type torso --top 2 --generations 0,5,10,15"
+stuck-window-$(1): build
+	$(SETUP) && if [ -e $(CONVERGED)/$(1).sqlite ]; then $(VPY) scripts/stuck_window_check.py --db $(CONVERGED)/$(1).sqlite $(STUCK_ARGS); \
+	  else $(VPY) scripts/stuck_window_check.py --archive $(ARCHIVE)/$(1) $(STUCK_ARGS); fi
 endef
 $(foreach r,$(CONVERGED_RUNS) $(ABLATION_RUNS),$(eval $(call converged_run,$(r))))
 
