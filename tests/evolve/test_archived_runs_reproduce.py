@@ -3,7 +3,7 @@
 A paper-budget run resumes on fresh clones over many sessions, each with the code main then holds. If a
 change altered any episode's result, the resumed generations would come from another physics than the
 earlier ones in the same database, silently. So a few stored genomes of every archived run (the best of
-its first and of its last chunk, and two of its first generation) are evaluated again here, under the
+its first and of its last chunk that hold genomes, and two of its first generation) are evaluated again here, under the
 conditions their generation drew, and must give the stored result JSON exactly. A change that is meant to
 alter results must wait until the archived runs finish (or start them again)."""
 
@@ -29,7 +29,9 @@ def _individuals(folder: Path, chunk: dict) -> list[dict]:
 
 def _picked(manifest: Path) -> list[tuple[str, dict]]:
     data = json.loads(manifest.read_text())
-    first, last = data["chunks"][0], data["chunks"][-1]
+    # a chunk may hold only a session row (a complete run resumed with nothing left to evaluate)
+    with_genomes = [c for c in data["chunks"] if c["rows"].get("individual", 0) > 0]
+    first, last = with_genomes[0], with_genomes[-1]
     head = _individuals(manifest.parent, first)
     tail = head if last is first else _individuals(manifest.parent, last)
     seed0 = min(r["seed"] for r in head)

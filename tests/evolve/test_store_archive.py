@@ -85,6 +85,23 @@ def test_a_restored_run_resumes_to_the_uninterrupted_database(tmp_path, uninterr
     assert whole(again) == whole(fresh)
 
 
+def test_a_complete_run_resumed_again_archives_its_session_alone(tmp_path, uninterrupted):
+    """Restarting a run chain resumes its complete runs too: the archive gets a chunk holding only
+    the new session row, which restores like any other (and holds no genomes to re-check)."""
+    db, folder = tmp_path / "run.sqlite", tmp_path / "archive"
+    evolve(db)
+    archive.append(db, folder)
+    _outcome, content = evolve(db, resume=True)  # nothing left to evaluate
+    assert content == uninterrupted[1]
+    alone = archive.append(db, folder)
+    assert alone.chunk is not None and (alone.generations, alone.individuals) == (0, 0)
+    chunk = archive.read_manifest(folder)["chunks"][-1]
+    assert chunk["rows"] == {"session": 1} and chunk["generations"] == {}
+    restored = tmp_path / "restored.sqlite"
+    archive.restore(folder, restored)
+    assert whole(restored) == whole(db)
+
+
 def test_append_reads_one_snapshot_while_the_run_holds_its_database(tmp_path):
     db, folder = tmp_path / "run.sqlite", tmp_path / "archive"
     stopped_run(db, (2, 1))
