@@ -114,3 +114,20 @@ def test_bad_arguments_get_clear_errors(db, tmp_path):
     later = subprocess.run([sys.executable, str(script), "--db", str(db), "--generations", "3"],
                            capture_output=True, text=True)  # fmt: skip
     assert later.returncode == 1 and "no generation 3" in later.stderr
+
+
+def test_the_script_reads_the_committed_archive(db, tmp_path):
+    from ppdw_evolve.store import archive
+
+    archive.append(db, tmp_path / "archive")
+    script = Path(__file__).resolve().parents[2] / "scripts" / "stuck_window_check.py"
+    run = subprocess.run(
+        [sys.executable, str(script), "--archive", str(tmp_path / "archive"), "--generations", "0", "--top", "1",
+         "--window-s", "0.5", "--type", "torso"],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    # each seed's fittest torso genome completed as stored (0.5, 0.6): both re-run in real episodes
+    assert run.stdout.startswith(
+        "generation 0: 2 torso genomes (each seed's top 1, nominal completed) under 0.5 s windows: "
+    )
