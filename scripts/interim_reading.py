@@ -10,13 +10,12 @@ from __future__ import annotations
 import argparse
 import sqlite3
 import sys
-import tempfile
 from pathlib import Path
 
 from ppdw_evolve.report.data import ReportError
 from ppdw_evolve.report.interim import interim_lines
 from ppdw_evolve.report.type_share import read_type_shares
-from ppdw_evolve.store.archive import restore
+from ppdw_evolve.store.archive import database_or_restored
 from ppdw_evolve.store.results import StoreError
 
 
@@ -27,15 +26,8 @@ def main(argv: list[str] | None = None) -> int:
     source.add_argument("--archive", type=Path, help="the run's archive folder (results/archive/<run>)")
     args = parser.parse_args(argv)
     try:
-        if args.db is not None:
-            if not args.db.is_file():
-                raise StoreError(f"{args.db}: no such database")
-            lines = interim_lines(read_type_shares(args.db))
-        else:
-            with tempfile.TemporaryDirectory() as tmp:
-                copy = Path(tmp) / "restored.sqlite"
-                restore(args.archive, copy)
-                lines = interim_lines(read_type_shares(copy))
+        with database_or_restored(args.db, args.archive) as db:
+            lines = interim_lines(read_type_shares(db))
     except (StoreError, ReportError, sqlite3.Error) as exc:
         print(f"interim_reading: {exc}", file=sys.stderr)
         return 1

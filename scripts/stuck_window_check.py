@@ -10,13 +10,12 @@ from __future__ import annotations
 import argparse
 import sqlite3
 import sys
-import tempfile
 from pathlib import Path
 
 from ppdw_evolve.report.data import ReportError
 from ppdw_evolve.report.stuck_window import lines, rejudge
 from ppdw_evolve.report.type_share import TYPES
-from ppdw_evolve.store.archive import restore
+from ppdw_evolve.store.archive import database_or_restored
 from ppdw_evolve.store.results import StoreError
 
 
@@ -41,13 +40,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError:
         parser.error(f"--generations: {args.generations!r} is not a comma-separated list of integers")
     try:
-        with tempfile.TemporaryDirectory() as tmp:
-            db = args.db
-            if db is None:
-                db = Path(tmp) / "restored.sqlite"
-                restore(args.archive, db)
-            elif not db.is_file():
-                raise StoreError(f"{db}: no such database")
+        with database_or_restored(args.db, args.archive) as db:
             rows = rejudge(db, generations, args.top, args.window_s, args.type)
     except (StoreError, ReportError, sqlite3.Error, ValueError) as exc:
         print(f"stuck_window_check: {exc}", file=sys.stderr)

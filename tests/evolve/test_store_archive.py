@@ -220,3 +220,21 @@ def test_archive_loop_commits_only_each_runs_archive_into_the_target_checkout(tm
     restored = tmp_path / "restored.sqlite"
     archive.restore(target / "results/archive/exp2_no_stuck", restored)
     assert whole(restored) == whole(run_clone / "results/converged/exp2_no_stuck.sqlite")
+
+
+def test_database_or_restored_gives_the_database_or_a_temporary_restore(tmp_path):
+    db, folder = tmp_path / "run.sqlite", tmp_path / "archive"
+    stopped_run(db, (0, 1))
+    archive.append(db, folder)
+    with archive.database_or_restored(db, None) as path:
+        assert path == db
+    with archive.database_or_restored(None, folder) as path:
+        assert path != db and whole(path) == whole(db)
+    assert not path.exists()  # the temporary restore is gone
+    for both_or_neither in ((db, folder), (None, None)):
+        with pytest.raises(archive.StoreError, match="not both or neither"):
+            with archive.database_or_restored(*both_or_neither):
+                pass
+    with pytest.raises(archive.StoreError, match="no such database"):
+        with archive.database_or_restored(tmp_path / "none.sqlite", None):
+            pass

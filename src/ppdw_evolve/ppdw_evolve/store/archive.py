@@ -24,6 +24,8 @@ import json
 import lzma
 import os
 import sqlite3
+import tempfile
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -234,3 +236,20 @@ def restore(folder: str | Path, db: str | Path) -> int:
     os.replace(tmp, db)
     fsync_dir(db.parent)
     return generations
+
+
+@contextlib.contextmanager
+def database_or_restored(db: str | Path | None, folder: str | Path | None) -> Iterator[Path]:
+    """The run's database ``db`` if given (it must exist; it may be in progress), else ``folder``'s
+    archive restored into a temporary database that is removed on exit. Raises StoreError."""
+    if (db is None) == (folder is None):
+        raise StoreError("give the run's database or its archive folder, not both or neither")
+    if db is not None:
+        if not Path(db).is_file():
+            raise StoreError(f"{db}: no such database")
+        yield Path(db)
+        return
+    with tempfile.TemporaryDirectory() as tmp:
+        copy = Path(tmp) / "restored.sqlite"
+        restore(folder, copy)
+        yield copy
