@@ -15,6 +15,7 @@ from pathlib import Path
 from ppdw_sim.engines import other_engine
 
 from ppdw_evolve.report import (
+    actuation_count,
     class_share,
     damper_check,
     data,
@@ -313,7 +314,8 @@ def build_report(
         + passive_swing.hip_section(run)
     )
     lines += damper_check.section(run)
-    lines += _table10(run, out) + type_share.section(run, out) + class_share.section(run)
+    lines += _table10(run, out) + type_share.section(run, out) + actuation_count.section(run, out)
+    lines += class_share.section(run)
     lines += _pictures(run, out, opt.render)
     results = None
     if rep is not None:

@@ -1,5 +1,5 @@
 """The report's figures (matplotlib, Agg backend): Figs. 4, 6, 7 and 12 of the paper, robustness, and
-the share of each actuated type per generation (exp2).
+the share of each actuated type per generation (exp2) and the actuated joint sets per generation (exp1).
 
 Every function writes one PNG and returns its path; inputs are plain data from
 :mod:`ppdw_evolve.report.data`, :mod:`ppdw_evolve.report.sim` and :mod:`ppdw_evolve.report.robustness`.
@@ -181,6 +181,48 @@ def type_share_figure(shares, path: Path) -> Path:
             ax.axvspan(first - 0.5, shares.generations - 1, color="0.85", alpha=0.6, lw=0, zorder=z)
         top.set_title(top.get_title() + f"; shaded: generations {first}-{shares.generations - 1}, not every "
                       "seed yet (dashed: mean of fewer seeds)", fontsize=8)  # fmt: skip
+    return _save(fig, path)
+
+
+SET_COLOURS = {"torso": "tab:orange", "upper_hip": "tab:blue", "lower_hip": "tab:cyan", "knee": "tab:red",
+               "ankle": "tab:green"}  # fmt: skip
+
+
+def actuation_count_figure(counts, path: Path) -> Path:
+    """Actuated leg sets per generation (each seed thin, mean over seeds thick, the seeds' generation
+    bests dashed, the paper's best 9 dotted) and each joint set's actuated share (mean over seeds): an
+    :class:`~ppdw_evolve.report.actuation_count.ActuationCounts`."""
+    from ppdw_evolve.report.actuation_count import BIPED_SETS, paper_leg_counts, random_prior
+
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    g = np.arange(counts.generations)
+    mean = counts.mean_legs()
+    for row in mean:
+        top.plot(g, row, color="0.6", lw=0.4, alpha=0.5)
+    top.plot(g, np.nanmean(mean, axis=0), color="black", lw=2, label="population (mean over seeds)")
+    top.plot(
+        g, [counts.best_mean(i) for i in g], color="tab:purple", lw=1.2, ls="--", label="generation bests"
+    )
+    top.axhline(
+        float(np.mean(paper_leg_counts())), color="tab:brown", ls=":", label="paper's best 9 (Table 6)"
+    )
+    _, prior = random_prior()
+    top.axhline(
+        float((prior * np.arange(prior.size)).sum()), color="0.4", ls="-.", lw=0.8, label="random genome"
+    )
+    top.set_ylim(0, 4)
+    top.set_ylabel("actuated leg sets (of 4)")
+    top.set_title(f"actuated joint sets per generation ({len(counts.seeds)} seeds)", fontsize=9)
+    top.legend(fontsize=7, ncol=2)
+    for name, share in zip(BIPED_SETS, counts.set_share().T, strict=True):
+        bottom.plot(
+            g, share, color=SET_COLOURS[name], lw=1.5, label=name, ls="--" if name == "torso" else "-"
+        )
+    bottom.set_ylim(0, 1)
+    bottom.set_ylabel("share actuated")
+    bottom.set_xlabel("generation")
+    bottom.xaxis.set_major_locator(MaxNLocator(integer=True))
+    bottom.legend(fontsize=7, ncol=5)
     return _save(fig, path)
 
 

@@ -60,8 +60,10 @@ def _axis(p: dict, set_name: str) -> Vec3:
     return unit_axis(p[f"{set_name}.axis_x"], p[f"{set_name}.axis_y"], p[f"{set_name}.axis_z"])
 
 
-def _actuation(family: str, p: dict, sets: Sequence[str]) -> dict[str, bool]:
-    """Which joint sets are oscillators: by switch gene, by Table 9 selection, or all (active)."""
+def actuation(family: str, p: dict, sets: Sequence[str]) -> dict[str, bool]:
+    """Which joint sets are oscillators: by switch gene, by Table 9 selection, or all (active); ``p``
+    is :func:`~ppdw_sim.description.genome.decode_parameters`' output (the report counts a population
+    with it without building walkers)."""
     if family == "biped_active":
         return {s: True for s in sets}
     if family == "biped_single_actuator":
@@ -78,7 +80,7 @@ def _finish(family: str, links: list[LinkSpec], joints: list[JointSpec], feet: S
 
 def build_biped(family: str, p: dict, total_mass_kg: float) -> WalkerSpec:
     """The 9-link, 8-DOF biped of Tables 4-5 (also single-actuator and active-only variants)."""
-    act = _actuation(family, p, BIPED_SETS)
+    act = actuation(family, p, BIPED_SETS)
     w = {k: float(p[f"mass.{k}"]) for k in ("torso", "hip", "thigh", "shin", "foot")}
     scale = total_mass_kg / (w["torso"] + w["hip"] + 2 * (w["thigh"] + w["shin"] + w["foot"]))
     s = LIMB_SECTION_M
@@ -117,7 +119,7 @@ def build_biped(family: str, p: dict, total_mass_kg: float) -> WalkerSpec:
 
 def build_quadruped(family: str, p: dict, total_mass_kg: float) -> WalkerSpec:
     """Section 5's quadruped family: front/rear torso (torso joint), 4 two-link legs."""
-    act = _actuation(family, p, QUADRUPED_SETS)
+    act = actuation(family, p, QUADRUPED_SETS)
     w = {k: float(p[f"mass.{k}"]) for k in ("front_torso", "rear_torso", "upper_leg", "lower_leg")}
     scale = total_mass_kg / (w["front_torso"] + w["rear_torso"] + 4 * (w["upper_leg"] + w["lower_leg"]))
     lf, lr, width, s = (

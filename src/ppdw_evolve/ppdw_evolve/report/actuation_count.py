@@ -1,0 +1,213 @@
+"""Actuated joint sets per generation (exp1, each joint set's type free): do lineages drop actuators?
+
+The paper's best 9 exp1 walkers actuate 1-3 of the four leg joint sets (Table 6's "actuated" column;
+Table 7: 22 of 36 sets); a reduced-budget run's best walkers actuated more, which its discussion put
+down to too few generations for lineages that drop actuators to win. This section counts, from the
+results database alone, every committed genome's actuated joint sets per generation (the switch genes
+as ppdw_sim's decoder reads them: genome.decode_parameters and families.actuation, one source of
+truth), beside the random prior and the seeds' generation-best genomes. Nothing is re-simulated.
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from ppdw_sim.description.families import actuation
+from ppdw_sim.description.genome import BIPED_SETS, decode_parameters, gene_table
+
+from ppdw_evolve.report import data, paper
+from ppdw_evolve.report import figures as figs
+from ppdw_evolve.report import markdown as md
+from ppdw_evolve.store.results import ResultsStore
+
+BODY = "biped"
+"""The family whose joint sets each carry an ``<set>.actuated`` switch (exp1)."""
+LEG_SETS = ("upper_hip", "lower_hip", "knee", "ankle")
+"""The sets Table 6's "actuated" column counts (Table 7: 9 walkers x 4 sets, no torso column)."""
+MILESTONES = (0, 1, 2, 5, 10, 20, 50, 99, 199)
+"""Generations shown in the section's table (those the run has, plus its last)."""
+
+
+def paper_leg_counts() -> list[int]:
+    """Table 6's "actuated" column: actuated leg joint sets of the paper's best 9 walkers."""
+    return [int(row[paper.TABLE6_COLUMNS.index("actuated")]) for row in paper.TABLE6]
+
+
+def actuated_sets_of(loci: list[float]) -> tuple[str, ...]:
+    """The joint sets an exp1 genome makes oscillators (in BIPED_SETS order), as the decoder builds them."""
+    act = actuation(BODY, decode_parameters(BODY, loci), BIPED_SETS)
+    return tuple(s for s in BIPED_SETS if act[s])
+
+
+def random_prior() -> tuple[dict[str, float], np.ndarray]:
+    """A uniform random genome (201 grid values per locus): each set's chance of being actuated and the
+    distribution of its actuated leg sets (0..4), exact, from the switch genes' own decoding."""
+    table = {g.name: g for g in gene_table(BODY)}
+    grid = [k / 100.0 for k in range(-100, 101)]
+    on = {s: sum(bool(table[f"{s}.actuated"].decode(g)) for g in grid) / len(grid) for s in BIPED_SETS}
+    dist = np.zeros(len(LEG_SETS) + 1)
+    for pattern in itertools.product((False, True), repeat=len(LEG_SETS)):
+        dist[sum(pattern)] += math.prod(
+            on[s] if a else 1.0 - on[s] for s, a in zip(LEG_SETS, pattern, strict=True)
+        )
+    return on, dist
+
+
+@dataclass
+class ActuationCounts:
+    """Per seed and generation: how many genomes actuate each set, and their actuated leg-set counts."""
+
+    seeds: list[int]
+    genomes: np.ndarray
+    """(seeds, generations): committed genomes (0: not committed)."""
+    per_set: np.ndarray
+    """(seeds, generations, BIPED_SETS): genomes with that set actuated."""
+    legs: np.ndarray
+    """(seeds, generations, 5): genomes with 0..4 actuated leg sets."""
+    best_legs: np.ndarray
+    """(seeds, generations): actuated leg sets of the generation's best genome (-1: not committed)."""
+    fitness: dict[tuple[int, int], list[float]] = field(default_factory=dict)
+    """(generation, actuated leg sets) -> every such genome's fitness (m), pooled over seeds."""
+
+    @property
+    def generations(self) -> int:
+        """Number of generation columns (the longest seed's committed generations)."""
+        return int(self.genomes.shape[1])
+
+    def seeds_at(self, g: int) -> int:
+        """Seeds that committed generation g."""
+        return int((self.genomes[:, g] > 0).sum())
+
+    def first_partial(self) -> int | None:
+        """The first generation some seed has not committed yet (a run in progress), else None."""
+        partial = np.flatnonzero((self.genomes == 0).any(axis=0))
+        return int(partial[0]) if partial.size else None
+
+    def mean_legs(self) -> np.ndarray:
+        """(seeds, generations): mean actuated leg sets of each seed's population; NaN where not committed."""
+        k = np.arange(self.legs.shape[2])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(self.genomes > 0, (self.legs * k).sum(axis=2) / self.genomes, np.nan)
+
+    def set_share(self) -> np.ndarray:
+        """(generations, BIPED_SETS): each set's actuated share, averaged over the seeds that committed."""
+        with np.errstate(invalid="ignore", divide="ignore"):
+            share = np.where(self.genomes[:, :, None] > 0, self.per_set / self.genomes[:, :, None], np.nan)
+            return np.nanmean(share, axis=0)
+
+    def leg_share(self, g: int) -> np.ndarray:
+        """(5,): pooled over seeds, the share of generation g's genomes with 0..4 actuated leg sets."""
+        n = self.legs[:, g].sum()
+        return self.legs[:, g].sum(axis=0) / n if n else np.full(self.legs.shape[2], np.nan)
+
+    def best_mean(self, g: int) -> float:
+        """Mean actuated leg sets of the seeds' generation-g best genomes (NaN: none committed)."""
+        b = self.best_legs[:, g]
+        return float(b[b >= 0].mean()) if (b >= 0).any() else math.nan
+
+
+def read_actuation_counts(path: str | Path) -> ActuationCounts:
+    """Count every committed individual of an exp1 database (one read transaction: a run may be
+    committing generations meanwhile)."""
+    with ResultsStore.open_readonly(path) as store, store.read_snapshot():
+        body = store.run_info()["body"]
+        if body != BODY:
+            raise data.ReportError(
+                f"{path}: body {body!r} has no actuation switch per joint set ({BODY} has)"
+            )
+        seeds = store.seeds()
+        n_gen = max((len(store.generation_rows(s)) for s in seeds), default=0)
+        shape = (len(seeds), n_gen)
+        out = ActuationCounts(
+            seeds, np.zeros(shape, np.int64), np.zeros((*shape, len(BIPED_SETS)), np.int64),
+            np.zeros((*shape, len(LEG_SETS) + 1), np.int64), np.full(shape, -1, np.int64),
+        )  # fmt: skip
+        best = np.full(shape, -np.inf)
+        row_of = {s: i for i, s in enumerate(seeds)}
+        for seed, gen, _idx, loci, fitness in store.individual_columns(("loci", "fitness")):
+            i, sets = row_of[seed], actuated_sets_of(json.loads(loci))
+            legs = sum(s in sets for s in LEG_SETS)
+            out.genomes[i, gen] += 1
+            out.per_set[i, gen] += [s in sets for s in BIPED_SETS]
+            out.legs[i, gen, legs] += 1
+            f = -math.inf if fitness is None else float(fitness)
+            out.fitness.setdefault((gen, legs), []).append(f)
+            if f > best[i, gen]:  # ties: the lowest index, as generation_best_results
+                best[i, gen], out.best_legs[i, gen] = f, legs
+    return out
+
+
+def write_csv(counts: ActuationCounts, path: Path) -> Path:
+    """One row per (seed, generation): genomes, each set's actuated count, the 0..4 leg-set counts and
+    the generation best's."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["seed", "generation", "genomes", *(f"{s}_actuated" for s in BIPED_SETS),
+                    *(f"legs_{k}" for k in range(len(LEG_SETS) + 1)), "best_legs"])  # fmt: skip
+        for i, seed in enumerate(counts.seeds):
+            for g in np.flatnonzero(counts.genomes[i] > 0):
+                w.writerow([seed, int(g), int(counts.genomes[i, g]), *map(int, counts.per_set[i, g]),
+                            *map(int, counts.legs[i, g]), int(counts.best_legs[i, g])])  # fmt: skip
+    return path
+
+
+def _median_fitness(counts: ActuationCounts, g: int, legs: int) -> str:
+    values = counts.fitness.get((g, legs), [])
+    return f"{md.fmt(float(np.median(values)))} ({len(values)})" if values else "-"
+
+
+def _partial_note(counts: ActuationCounts) -> str:
+    first = counts.first_partial()
+    if first is None:
+        return ""
+    last = counts.generations - 1
+    which = f"Generation {first} is" if first == last else f"Generations {first}-{last} are"
+    return f" {which} not yet committed by every seed (a run in progress): their means are of fewer seeds."
+
+
+def section(run: data.RunData, out: Path) -> list[str]:
+    """The report's section (nothing for a body other than exp1's)."""
+    if run.body != BODY:
+        return []
+    head = ["## Actuated joint sets per generation", ""]
+    counts = read_actuation_counts(run.path)
+    if not counts.seeds:
+        return head + ["No generation committed yet.", ""]
+    figs.actuation_count_figure(counts, out / "actuation_count.png")
+    write_csv(counts, out / "actuation_count.csv")
+    on, prior = random_prior()
+    mean, sets = counts.mean_legs(), counts.set_share()
+    gens = sorted({g for g in MILESTONES if g < counts.generations} | {counts.generations - 1})
+    legs = range(len(LEG_SETS) + 1)
+    rows = [[g, counts.seeds_at(g), md.fmt(float(np.nanmean(mean[:, g]))), md.fmt(counts.best_mean(g)),
+             *(md.pct(sets[g, j]) for j in range(len(BIPED_SETS))), *(md.pct(x) for x in counts.leg_share(g))]
+            for g in gens]  # fmt: skip
+    prior_mean = float((prior * np.arange(prior.size)).sum())
+    rows.append(["random genome (decoder, exact)", "-", md.fmt(prior_mean), "-", *(md.pct(on[s]) for s in BIPED_SETS),
+                 *(md.pct(x) for x in prior)])  # fmt: skip
+    ref = paper_leg_counts()
+    ref_dist = [sum(k == c for c in ref) / len(ref) for k in legs]
+    rows.append(["paper's best 9 (Table 6)", "-", "-", md.fmt(float(np.mean(ref))), "-", "-", "-", "-", "-",
+                 *(md.pct(x) for x in ref_dist)])  # fmt: skip
+    fit_rows = [[g, *(_median_fitness(counts, g, k) for k in legs)] for g in gens]
+    return head + [
+        "Every committed genome's actuated joint sets (its switch genes as the decoder reads them), per "
+        "generation. Table 6's \"actuated\" column counts the four leg sets (upper hip, lower hip, knee, ankle; "
+        "the paper's Table 7 has no torso column), so the counts here do too; the torso is its own column. "
+        "Population means are over the seeds that committed the generation; \"generation bests\" is each "
+        "seed's fittest genome of that generation. Per seed and generation: "
+        "[actuation_count.csv](actuation_count.csv)." + _partial_note(counts), "",
+        md.image("actuation_count.png", "actuated joint sets per generation"), "",
+        md.table(["generation", "seeds", "actuated leg sets: population mean", "generation bests' mean",
+                  *(f"{s} actuated" for s in BIPED_SETS), *(f"{k} leg sets" for k in legs)], rows), "",
+        "Median fitness (m; worst world in a robust run) of the genomes with 0-4 actuated leg sets, pooled "
+        "over seeds (genomes in brackets). Selection favours a count whose median stays above the others'.", "",
+        md.table(["generation", *(f"{k} leg sets" for k in legs)], fit_rows), "",
+    ]  # fmt: skip

@@ -1,0 +1,114 @@
+"""Actuated joint sets per generation (exp1), from a tiny hand-made biped database (known counts)."""
+
+from __future__ import annotations
+
+import csv
+import math
+
+import numpy as np
+import pytest
+from ppdw_evolve.report import actuation_count as ac
+from ppdw_evolve.report.data import ReportError, load_run
+from ppdw_evolve.store.results import ResultsStore
+from ppdw_sim.description.families import decode_for
+from ppdw_sim.description.genome import BIPED_SETS, gene_table, random_loci
+from ppdw_sim.experiment.config import config_from_dict, load_config
+
+BODY = "biped"
+SWITCH = {s: [g.name for g in gene_table(BODY)].index(f"{s}.actuated") for s in BIPED_SETS}
+CONFIG = config_from_dict({"name": "tiny", "body": BODY, "duration_s": 1.0,
+                           "ga": {"seeds": 2, "generations": 2, "population": 3}})  # fmt: skip
+# (seed, generation): [(actuated sets, fitness)] per genome; seed 1 stopped after generation 0
+POPS = {
+    (0, 0): [(("torso", "knee"), 0.5), (("upper_hip", "lower_hip", "knee", "ankle"), 2.0), ((), -1.0)],
+    (0, 1): [(("upper_hip",), 1.0), (("upper_hip", "knee"), 3.0), (("upper_hip", "knee"), 3.0)],
+    (1, 0): [(("lower_hip", "ankle"), 0.25), (("torso",), 0.75), (("torso", "upper_hip"), -1.0)],
+}
+
+
+def loci_with(sets: tuple[str, ...], rng: np.random.Generator) -> np.ndarray:
+    loci = random_loci(BODY, rng)
+    for s, i in SWITCH.items():
+        loci[i] = 0.0 if s in sets else -0.01  # either side of the switch's edge (g >= 0 is on)
+    return loci
+
+
+@pytest.fixture(scope="module")
+def db(tmp_path_factory):
+    path = tmp_path_factory.mktemp("ac") / "tiny.sqlite"
+    rng = np.random.default_rng(0)
+    with ResultsStore.create(path, CONFIG) as store:
+        for (seed, gen), pop in POPS.items():
+            loci = np.array([loci_with(sets, rng) for sets, _ in pop])
+            results = [{"fitness": f, "distance_m": max(f, 0.0), "terminated": None if f > 0 else "fell"}
+                       for _, f in pop]  # fmt: skip
+            store.commit_generation(seed, gen, loci, results)
+    return path
+
+
+def test_the_count_reads_the_switches_as_the_walker_decoder_does():
+    config = load_config("configs/replicate_exp1_converged.yaml")
+    rng = np.random.default_rng(3)
+    for _ in range(40):
+        loci = random_loci(BODY, rng).tolist()
+        assert set(ac.actuated_sets_of(loci)) == set(
+            decode_for(config, loci).actuated_sets
+        )  # body order there
+
+
+def test_random_prior_is_the_grid_binomial():
+    on, dist = ac.random_prior()
+    p = 101 / 201  # grid values 0.00..1.00 of -1.00..1.00 switch on
+    assert all(v == pytest.approx(p) for v in on.values()) and set(on) == set(BIPED_SETS)
+    expected = [math.comb(4, k) * p**k * (1 - p) ** (4 - k) for k in range(5)]
+    np.testing.assert_allclose(dist, expected)
+    assert ac.paper_leg_counts() == [2, 1, 2, 3, 2, 3, 3, 3, 3]  # Table 6's column: 22 sets (Table 7)
+
+
+def test_counts_per_seed_generation_and_set(db):
+    c = ac.read_actuation_counts(db)
+    assert c.seeds == [0, 1] and c.generations == 2 and c.first_partial() == 1
+    assert c.genomes.tolist() == [[3, 3], [3, 0]]
+    col = {s: i for i, s in enumerate(BIPED_SETS)}
+    assert c.per_set[0, 0, col["knee"]] == 2 and c.per_set[0, 1, col["upper_hip"]] == 3
+    assert c.per_set[1, 0, col["torso"]] == 2 and c.per_set[1, 0].sum() == 5
+    assert c.legs[0, 0].tolist() == [1, 1, 0, 0, 1]  # the torso is not a leg set: 1, 4 and 0 leg sets
+    assert c.legs[1, 0].tolist() == [1, 1, 1, 0, 0]
+    assert c.best_legs.tolist() == [[4, 2], [0, -1]]  # ties (3.0, 3.0): the lowest index, same count
+    mean = c.mean_legs()
+    assert mean[0].tolist() == pytest.approx([5 / 3, 5 / 3]) and mean[1, 0] == 1.0 and np.isnan(mean[1, 1])
+    share = c.set_share()
+    assert share[0, col["torso"]] == pytest.approx((1 / 3 + 2 / 3) / 2)
+    assert share[1, col["knee"]] == pytest.approx(2 / 3)  # only seed 0 committed generation 1
+    assert c.leg_share(0).tolist() == pytest.approx([2 / 6, 2 / 6, 1 / 6, 0, 1 / 6])
+    assert c.best_mean(0) == 2.0 and c.best_mean(1) == 2.0
+    assert sorted(c.fitness[(0, 0)]) == [-1.0, 0.75] and c.fitness[(1, 2)] == [3.0, 3.0]
+
+
+def test_section_writes_the_figure_csv_and_tables(db, tmp_path):
+    text = "\n".join(ac.section(load_run(str(db)), tmp_path))
+    assert "## Actuated joint sets per generation" in text
+    assert (tmp_path / "actuation_count.png").stat().st_size > 10_000
+    assert "Generation 1 is not yet committed by every seed" in text
+    assert (
+        "| 0 | 2 | 1.33 | 2.00 | 50 % | 33 % | 33 % | 33 % | 33 % | 33 % | 33 % | 17 % | 0 % | 17 % |" in text
+    )
+    assert "| 1 | 1 | 1.67 | 2.00 | 0 % | 100 % | 0 % | 67 % | 0 % | 0 % | 33 % | 67 % | 0 % | 0 % |" in text
+    assert "| paper's best 9 (Table 6) | - | - | 2.44 |" in text
+    assert "| random genome (decoder, exact) | - | 2.01 | - | 50 % |" in text
+    assert "| 0 | -0.12 (2) | -0.25 (2) | 0.25 (1) | - | 2.00 (1) |" in text  # median fitness by leg sets
+    rows = list(csv.DictReader((tmp_path / "actuation_count.csv").open()))
+    assert len(rows) == 3 and rows[0]["best_legs"] == "4" and rows[2]["legs_2"] == "1"
+
+
+def test_other_bodies_have_no_section_and_a_clear_error(tmp_path):
+    cfg = config_from_dict({"name": "s", "body": "biped_single_actuator",
+                            "ga": {"seeds": 1, "generations": 1, "population": 2}})  # fmt: skip
+    path = tmp_path / "single.sqlite"
+    with ResultsStore.create(path, cfg) as store:
+        rng = np.random.default_rng(0)
+        loci = np.array([random_loci("biped_single_actuator", rng) for _ in range(2)])
+        store.commit_generation(0, 0, loci, [{"fitness": 1.0, "terminated": None}] * 2)
+    assert ac.section(load_run(str(path)), tmp_path) == []
+    with pytest.raises(ReportError, match="no actuation switch per joint set"):
+        ac.read_actuation_counts(path)
