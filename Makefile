@@ -113,7 +113,7 @@ replicate-$(1): build
 archive-$(1): build
 	$(SETUP) && $(EVOLVE)/archive append --db $(CONVERGED)/$(1).sqlite --dir $(ARCHIVE)/$(1)
 
-# The interim reading of a single-actuator run in progress (scripts/interim_reading.py): from the
+# The interim reading of a run in progress (scripts/interim_reading.py; exp2 types, exp1 actuated sets): from the
 # database if this machine has it (a snapshot, safe while the run writes), else from its archive.
 interim-$(1): build
 	$(SETUP) && if [ -e $(CONVERGED)/$(1).sqlite ]; then $(VPY) scripts/interim_reading.py --db $(CONVERGED)/$(1).sqlite; \

@@ -112,3 +112,31 @@ def test_other_bodies_have_no_section_and_a_clear_error(tmp_path):
     assert ac.section(load_run(str(path)), tmp_path) == []
     with pytest.raises(ReportError, match="no actuation switch per joint set"):
         ac.read_actuation_counts(path)
+
+
+def test_interim_reading_of_the_tiny_exp1_run(db):
+    from ppdw_evolve.report import interim
+
+    lines = interim.exp1_lines(ac.read_actuation_counts(db))
+    assert lines[0] == "2 seeds at generations 0-0..1 (9 genomes)"
+    rows = [line for line in lines if line.startswith(("0 | ", "1 | "))]
+    # only generation 0 is committed by both seeds: leg sets 5/3 and 1 per genome; bests 4 and 0 leg sets;
+    # best so far 2.0 (seed 0) and 0.75 (seed 1)
+    assert rows == ["0 | 1.33 | 2.00 | 50 % | 33 % | 33 % | 33 % | 33 % | 1.38 [0.75-2.00]"]
+    # each seed's best over its generations: seed 0's generation 1 (3.0, upper hip + knee), seed 1's torso
+    assert "best walkers so far (2 seeds): hip (upper or lower) actuated in 1, torso in 1" in lines
+    assert ("their actuated leg sets: 0: 1, 1: 0, 2: 1, 3: 0, 4: 0 (mean 1.00; the paper's best 9: 0: 0, 1: 1, "
+            "2: 3, 3: 5, 4: 0, mean 2.44)") in lines  # fmt: skip
+    assert lines[-1] == "their fitness: median 1.88 m, range 0.75-3.00 m"
+
+
+def test_interim_script_reads_an_exp1_database(db):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[2] / "scripts" / "interim_reading.py"
+    out = subprocess.run([sys.executable, str(script), "--db", str(db)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("2 seeds at generations 0-0..1 (9 genomes)")
+    assert "actuated leg sets: population mean" in out.stdout

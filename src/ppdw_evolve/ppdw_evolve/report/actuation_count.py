@@ -72,6 +72,10 @@ class ActuationCounts:
     """(seeds, generations, 5): genomes with 0..4 actuated leg sets."""
     best_legs: np.ndarray
     """(seeds, generations): actuated leg sets of the generation's best genome (-1: not committed)."""
+    best_fitness: np.ndarray
+    """(seeds, generations): the generation best's fitness (m; NaN: not committed, -inf: no fitness)."""
+    best_sets: dict[tuple[int, int], tuple[str, ...]] = field(default_factory=dict)
+    """(seed row, generation) -> the generation best's actuated sets (BIPED_SETS order)."""
     fitness: dict[tuple[int, int], list[float]] = field(default_factory=dict)
     """(generation, actuated leg sets) -> every such genome's fitness (m), pooled over seeds."""
 
@@ -126,9 +130,8 @@ def read_actuation_counts(path: str | Path) -> ActuationCounts:
         shape = (len(seeds), n_gen)
         out = ActuationCounts(
             seeds, np.zeros(shape, np.int64), np.zeros((*shape, len(BIPED_SETS)), np.int64),
-            np.zeros((*shape, len(LEG_SETS) + 1), np.int64), np.full(shape, -1, np.int64),
+            np.zeros((*shape, len(LEG_SETS) + 1), np.int64), np.full(shape, -1, np.int64), np.full(shape, np.nan),
         )  # fmt: skip
-        best = np.full(shape, -np.inf)
         row_of = {s: i for i, s in enumerate(seeds)}
         for seed, gen, _idx, loci, fitness in store.individual_columns(("loci", "fitness")):
             i, sets = row_of[seed], actuated_sets_of(json.loads(loci))
@@ -138,8 +141,8 @@ def read_actuation_counts(path: str | Path) -> ActuationCounts:
             out.legs[i, gen, legs] += 1
             f = -math.inf if fitness is None else float(fitness)
             out.fitness.setdefault((gen, legs), []).append(f)
-            if f > best[i, gen]:  # ties: the lowest index, as generation_best_results
-                best[i, gen], out.best_legs[i, gen] = f, legs
+            if out.best_legs[i, gen] < 0 or f > out.best_fitness[i, gen]:  # ties: the lowest index
+                out.best_fitness[i, gen], out.best_legs[i, gen], out.best_sets[i, gen] = f, legs, sets
     return out
 
 

@@ -1,5 +1,6 @@
-"""An interim reading of a single-actuator run still in progress: the numbers the replication README's
-"interim reading" paragraphs quote, from the database (or its archive) alone.
+"""An interim reading of a run still in progress (exp2's single-actuator runs and exp1's free joint
+types): the numbers the replication README's "interim reading" paragraphs quote, from the database
+(or its archive) alone.
 
 Not a report: no re-simulation, no convergence check. Each seed's best walker *so far* is the genome
 with the highest fitness in any of its committed generations, and its type is the actuated type that
@@ -9,7 +10,9 @@ genome decodes to.
 from __future__ import annotations
 
 import numpy as np
+from ppdw_sim.description.genome import BIPED_SETS
 
+from ppdw_evolve.report.actuation_count import LEG_SETS, ActuationCounts, paper_leg_counts
 from ppdw_evolve.report.markdown import pct
 from ppdw_evolve.report.type_share import END_LABELS, ENDS, TYPES, TypeShares
 
@@ -125,3 +128,47 @@ def interim_lines(shares: TypeShares) -> list[str]:
             f"best torso genome of any seed: {_m(float(t_best[i, g]))} m (seed {shares.seeds[i]}, generation {g})"
         )
     return lines
+
+
+def exp1_lines(counts: ActuationCounts) -> list[str]:
+    """Plain-text lines of an exp1 run (each joint set's type free) in progress: the actuated leg sets
+    of the population and of the seeds' generation bests, each set's actuated share and each seed's
+    best fitness so far at every STEP-th generation, and the seeds' best walkers so far."""
+    committed = counts.genomes > 0
+    if not counts.seeds or not committed.any():
+        return ["no generation committed yet"]
+    latest = [int(np.flatnonzero(c)[-1]) for c in committed]
+    common = int(committed.all(axis=0).sum())
+    gens = sorted({*range(0, max(common - 1, 0) + 1, STEP), max(common - 1, 0)})
+    mean, share = counts.mean_legs(), counts.set_share()
+    best = np.where(committed, counts.best_fitness, -np.inf)
+    so_far = np.maximum.accumulate(best, axis=1)
+    lines = [
+        f"{len(counts.seeds)} seeds at generations 0-{min(latest)}..{max(latest)} ({int(counts.genomes.sum()):,} genomes)",
+        "",
+        "generation | actuated leg sets: population mean | generation bests' mean | "
+        + " | ".join(f"{s} actuated" for s in BIPED_SETS) + " | each seed's best so far (m): median [range]",
+    ]  # fmt: skip
+    for g in gens:
+        cells = [_m(float(np.nanmean(mean[:, g]))), _m(counts.best_mean(g)), *(pct(x) for x in share[g])]
+        cells.append(
+            f"{_m(float(np.median(so_far[:, g])))} [{_m(so_far[:, g].min())}-{_m(so_far[:, g].max())}]"
+        )
+        lines.append(f"{g} | " + " | ".join(cells))
+    walkers = []  # per seed: its best genome over the committed generations (the first on a tie)
+    for i in range(len(counts.seeds)):
+        g = int(np.argmax(best[i]))
+        walkers.append((float(best[i, g]), counts.best_sets[i, g]))
+    legs = [sum(s in sets for s in LEG_SETS) for _, sets in walkers]
+    fitness = np.array([f for f, _ in walkers])
+    hip = sum(1 for _, sets in walkers if {"upper_hip", "lower_hip"} & set(sets))
+    torso = sum(1 for _, sets in walkers if "torso" in sets)
+    paper = paper_leg_counts()
+    return lines + [
+        "",
+        f"best walkers so far ({len(walkers)} seeds): hip (upper or lower) actuated in {hip}, torso in {torso}",
+        "their actuated leg sets: " + ", ".join(f"{k}: {legs.count(k)}" for k in range(len(LEG_SETS) + 1))
+        + f" (mean {np.mean(legs):.2f}; the paper's best 9: "
+        + ", ".join(f"{k}: {paper.count(k)}" for k in range(len(LEG_SETS) + 1)) + f", mean {np.mean(paper):.2f})",
+        f"their fitness: median {_m(float(np.median(fitness)))} m, range {_m(fitness.min())}-{_m(fitness.max())} m",
+    ]  # fmt: skip
