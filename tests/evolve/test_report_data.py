@@ -136,6 +136,9 @@ def test_exploit_flag_and_ranking():
     assert table10([robust_fell, ok2])["knee"]["seed"] == 2  # the completed walker, though less fit
     only_fell = table10([robust_fell])["knee"]
     assert only_fell["seed"] == 4 and only_fell["fell"] and only_fell["efficiency_kj_per_m"] is None
+    assert only_fell["ended"] == "fell" and t10["knee"]["ended"] is None
+    crawled = Walker(5, 0, 0, loci, {**fell.result, "terminated": "crawled", "fitness": 9.0}, spec)
+    assert table10([crawled])["knee"]["ended"] == "crawled"  # Table 10 says how, not always "fell"
 
 
 def test_damper_shortfall_counts_the_steps_a_damper_delivers_less_than_half_of_c_v():

@@ -25,14 +25,15 @@ def table10(walkers: Sequence[Walker]) -> dict[str, dict]:
     Exploits (``Walker.exploit``) are counted in ``seeds`` and ``exploits`` but never chosen as the best.
     The best is a walker whose nominal episode completed, if the type has one: a robust run's fitness is
     its worst perturbed world, so its highest-fitness walker can have fallen in the nominal episode whose
-    distance and energy the row reports.
+    distance and energy the row reports. ``fell``: its nominal episode ended early; ``ended``: how (the
+    termination: fell / crawled / stuck / unstable), None if it completed.
     """
     out: dict[str, dict] = {}
     for t in paper.TABLE10_TYPES:
         group = [w for w in walkers if single_actuator_type(w) == t]
         row: dict = {"seeds": len(group), "walked": sum(w.plausible_walker for w in group),
                      "exploits": [w.seed for w in group if w.exploit], "seed": None,
-                     "distance_m": None, "fell": None, "energy_kj": None, "efficiency_kj_per_m": None,
+                     "distance_m": None, "fell": None, "ended": None, "energy_kj": None, "efficiency_kj_per_m": None,
                      "energy_25nm_kj": None, "efficiency_25nm_kj_per_m": None}  # fmt: skip
         pool = [w for w in group if w.plausible_walker] or [w for w in group if not w.exploit]
         if pool:
@@ -40,7 +41,8 @@ def table10(walkers: Sequence[Walker]) -> dict[str, dict]:
             d = finite(best.result.get("distance_m"))
             e = energy_episode_kj(best.result)
             e25 = energy_episode_kj(best.result, "energy_paper_25nm_j")
-            row.update(seed=best.seed, distance_m=d, fell=not best.walked, energy_kj=e, energy_25nm_kj=e25)
+            row.update(seed=best.seed, distance_m=d, fell=not best.walked, energy_kj=e, energy_25nm_kj=e25,
+                       ended=None if best.walked else best.status)  # fmt: skip
             if best.walked and e is not None and d is not None and d > 0:
                 row["efficiency_kj_per_m"] = e / d
             if best.walked and e25 is not None and d is not None and d > 0:

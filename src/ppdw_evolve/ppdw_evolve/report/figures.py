@@ -113,7 +113,7 @@ def fig12_scatter(points: Sequence[dict], path: Path) -> Path:
             face = COLOURS[t] if walked else "none"
             ax.scatter([p["distance_m"] for p in pts], [p["energy_kj"] for p in pts], marker=MARKERS[t],
                        facecolors=face, edgecolors=COLOURS[t], s=40,
-                       label=f"{t}" + ("" if walked else " (fell)"))  # fmt: skip
+                       label=f"{t}" + ("" if walked else " (ended early)"))  # fmt: skip
         ref = paper.TABLE10[t]
         if ref["energy_kj"] is not None:
             ax.scatter([ref["distance_m"]], [ref["energy_kj"]], marker="*", s=120, color="grey")

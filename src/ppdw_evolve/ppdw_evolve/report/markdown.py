@@ -117,7 +117,7 @@ def table10(ours: dict[str, dict], duration_s: float) -> str:
     rows = []
     for t in paper.TABLE10_TYPES:
         r, p = ours[t], paper.TABLE10[t]
-        dist = fmt(r["distance_m"]) + (" (fell)" if r["fell"] else "")
+        dist = fmt(r["distance_m"]) + (f" ({r.get('ended') or 'ended early'})" if r["fell"] else "")
         pdist = fmt(p["distance_m"]) + (" (fall)" if p["fell"] else "")
         ex = f", exploit: seed {', '.join(map(str, r['exploits']))}" if r["exploits"] else ""
         rows.append([t, f"{r['seeds']} ({r['walked']} completed{ex})", p["seeds"], fmt(r["seed"]), dist, pdist,
