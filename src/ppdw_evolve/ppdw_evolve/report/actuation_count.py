@@ -167,12 +167,8 @@ def _median_fitness(counts: ActuationCounts, g: int, legs: int) -> str:
 
 
 def _partial_note(counts: ActuationCounts) -> str:
-    first = counts.first_partial()
-    if first is None:
-        return ""
-    last = counts.generations - 1
-    which = f"Generation {first} is" if first == last else f"Generations {first}-{last} are"
-    return f" {which} not yet committed by every seed (a run in progress): their means are of fewer seeds."
+    note = md.partial_generations(counts.first_partial(), counts.generations)
+    return note + ": their means are of fewer seeds." if note else ""
 
 
 def section(run: data.RunData, out: Path) -> list[str]:

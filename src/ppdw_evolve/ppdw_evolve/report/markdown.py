@@ -37,6 +37,16 @@ def sci(x: float) -> str:
     return f"{x:.2g}" if 0.1 <= abs(x) < 1000 else f"{x:.1e}"
 
 
+def partial_generations(first: int | None, generations: int) -> str:
+    """ " Generation(s) ... not yet committed by every seed (a run in progress)" for a run whose
+    generations from ``first`` on some seed lacks (of ``generations`` columns), "" if ``first`` is None."""
+    if first is None:
+        return ""
+    last = generations - 1
+    which = f"Generation {first} is" if first == last else f"Generations {first}-{last} are"
+    return f" {which} not yet committed by every seed (a run in progress)"
+
+
 def table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
     """A Markdown table; an empty ``rows`` gives a single '(none)' row."""
     lines = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]

@@ -153,13 +153,12 @@ def write_csv(shares: TypeShares, path: Path) -> Path:
 
 def partial_note(shares: TypeShares) -> str:
     """For a run in progress, which generations' means are of fewer seeds (shaded in the figure), else ""."""
-    first = shares.first_partial()
-    if first is None:
-        return ""
-    last = shares.generations - 1
-    which = f"Generation {first} is" if first == last else f"Generations {first}-{last} are"
-    return (f" {which} not yet committed by every seed (a run in progress): shaded in the figure, their "
-            "means (dashed) are of fewer seeds (the table's seeds column).")  # fmt: skip
+    note = md.partial_generations(shares.first_partial(), shares.generations)
+    return (
+        note + ": shaded in the figure, their means (dashed) are of fewer seeds (the table's seeds column)."
+        if note
+        else ""
+    )
 
 
 def section(run: data.RunData, out: Path) -> list[str]:
