@@ -56,13 +56,15 @@ def test_the_count_reads_the_switches_as_the_walker_decoder_does():
         )  # body order there
 
 
-def test_random_prior_is_the_grid_binomial():
+def test_random_prior_counts_the_hip_once_for_two_switches():
     on, dist = ac.random_prior()
     p = 101 / 201  # grid values 0.00..1.00 of -1.00..1.00 switch on
     assert all(v == pytest.approx(p) for v in on.values()) and set(on) == set(BIPED_SETS)
-    expected = [math.comb(4, k) * p**k * (1 - p) ** (4 - k) for k in range(5)]
-    np.testing.assert_allclose(dist, expected)
-    assert ac.paper_leg_counts() == [2, 1, 2, 3, 2, 3, 3, 3, 3]  # Table 6's column: 22 sets (Table 7)
+    hip = 1 - (1 - p) ** 2  # upper or lower hip actuated: the hip type
+    three = [math.comb(3, k) * p**k * (1 - p) ** (3 - k) for k in range(4)]  # torso, knee, ankle
+    np.testing.assert_allclose(dist, np.convolve(three, [1 - hip, hip]))
+    assert ac.type_count(("upper_hip", "lower_hip", "knee")) == 2 and ac.type_count(()) == 0
+    assert ac.paper_type_counts() == [2, 1, 2, 3, 2, 3, 3, 3, 3]  # Table 6's "Number of Actuated DOFs"
 
 
 def test_counts_per_seed_generation_and_set(db):
@@ -72,17 +74,25 @@ def test_counts_per_seed_generation_and_set(db):
     col = {s: i for i, s in enumerate(BIPED_SETS)}
     assert c.per_set[0, 0, col["knee"]] == 2 and c.per_set[0, 1, col["upper_hip"]] == 3
     assert c.per_set[1, 0, col["torso"]] == 2 and c.per_set[1, 0].sum() == 5
-    assert c.legs[0, 0].tolist() == [1, 1, 0, 0, 1]  # the torso is not a leg set: 1, 4 and 0 leg sets
-    assert c.legs[1, 0].tolist() == [1, 1, 1, 0, 0]
-    assert c.best_legs.tolist() == [[4, 2], [0, -1]]  # ties (3.0, 3.0): the lowest index, same count
-    mean = c.mean_legs()
-    assert mean[0].tolist() == pytest.approx([5 / 3, 5 / 3]) and mean[1, 0] == 1.0 and np.isnan(mean[1, 1])
+    assert c.types[0, 0].tolist() == [1, 0, 1, 1, 0]  # 2, 3 (upper + lower hip: one type) and 0 types
+    assert c.types[1, 0].tolist() == [0, 1, 2, 0, 0]
+    assert c.best_types.tolist() == [[3, 2], [1, -1]]  # ties (3.0, 3.0): the lowest index, same count
+    mean = c.mean_types()
+    assert (
+        mean[0].tolist() == pytest.approx([5 / 3, 5 / 3])
+        and mean[1, 0] == pytest.approx(5 / 3)
+        and np.isnan(mean[1, 1])
+    )
     share = c.set_share()
     assert share[0, col["torso"]] == pytest.approx((1 / 3 + 2 / 3) / 2)
     assert share[1, col["knee"]] == pytest.approx(2 / 3)  # only seed 0 committed generation 1
-    assert c.leg_share(0).tolist() == pytest.approx([2 / 6, 2 / 6, 1 / 6, 0, 1 / 6])
+    assert c.count_share(0).tolist() == pytest.approx([1 / 6, 1 / 6, 3 / 6, 1 / 6, 0])
     assert c.best_mean(0) == 2.0 and c.best_mean(1) == 2.0
-    assert sorted(c.fitness[(0, 0)]) == [-1.0, 0.75] and c.fitness[(1, 2)] == [3.0, 3.0]
+    assert (
+        c.fitness[(0, 0)] == [-1.0]
+        and sorted(c.fitness[(0, 2)]) == [-1.0, 0.25, 0.5]
+        and c.fitness[(1, 2)] == [3.0, 3.0]
+    )
 
 
 def test_section_writes_the_figure_csv_and_tables(db, tmp_path):
@@ -91,14 +101,14 @@ def test_section_writes_the_figure_csv_and_tables(db, tmp_path):
     assert (tmp_path / "actuation_count.png").stat().st_size > 10_000
     assert "Generation 1 is not yet committed by every seed" in text
     assert (
-        "| 0 | 2 | 1.33 | 2.00 | 50 % | 33 % | 33 % | 33 % | 33 % | 33 % | 33 % | 17 % | 0 % | 17 % |" in text
+        "| 0 | 2 | 1.67 | 2.00 | 50 % | 33 % | 33 % | 33 % | 33 % | 17 % | 17 % | 50 % | 17 % | 0 % |" in text
     )
     assert "| 1 | 1 | 1.67 | 2.00 | 0 % | 100 % | 0 % | 67 % | 0 % | 0 % | 33 % | 67 % | 0 % | 0 % |" in text
     assert "| paper's best 9 (Table 6) | - | - | 2.44 |" in text
-    assert "| random genome (decoder, exact) | - | 2.01 | - | 50 % |" in text
-    assert "| 0 | -0.12 (2) | -0.25 (2) | 0.25 (1) | - | 2.00 (1) |" in text  # median fitness by leg sets
+    assert "| random genome (decoder, exact) | - | 2.26 | - | 50 % |" in text  # hip: 75 %
+    assert "| 0 | -1.00 (1) | 0.75 (1) | 0.25 (3) | 2.00 (1) | - |" in text  # median fitness by types
     rows = list(csv.DictReader((tmp_path / "actuation_count.csv").open()))
-    assert len(rows) == 3 and rows[0]["best_legs"] == "4" and rows[2]["legs_2"] == "1"
+    assert len(rows) == 3 and rows[0]["best_types"] == "3" and rows[2]["types_2"] == "2"
 
 
 def test_other_bodies_have_no_section_and_a_clear_error(tmp_path):
@@ -120,12 +130,12 @@ def test_interim_reading_of_the_tiny_exp1_run(db):
     lines = interim.exp1_lines(ac.read_actuation_counts(db))
     assert lines[0] == "2 seeds at generations 0-0..1 (9 genomes)"
     rows = [line for line in lines if line.startswith(("0 | ", "1 | "))]
-    # only generation 0 is committed by both seeds: leg sets 5/3 and 1 per genome; bests 4 and 0 leg sets;
+    # only generation 0 is committed by both seeds: 5/3 types per genome in each; bests 3 and 1 types;
     # best so far 2.0 (seed 0) and 0.75 (seed 1)
-    assert rows == ["0 | 1.33 | 2.00 | 50 % | 33 % | 33 % | 33 % | 33 % | 1.38 [0.75-2.00]"]
+    assert rows == ["0 | 1.67 | 2.00 | 50 % | 33 % | 33 % | 33 % | 33 % | 1.38 [0.75-2.00]"]
     # each seed's best over its generations: seed 0's generation 1 (3.0, upper hip + knee), seed 1's torso
     assert "best walkers so far (2 seeds): hip (upper or lower) actuated in 1, torso in 1" in lines
-    assert ("their actuated leg sets: 0: 1, 1: 0, 2: 1, 3: 0, 4: 0 (mean 1.00; the paper's best 9: 0: 0, 1: 1, "
+    assert ("their actuated types: 0: 0, 1: 1, 2: 1, 3: 0, 4: 0 (mean 1.50; the paper's best 9: 0: 0, 1: 1, "
             "2: 3, 3: 5, 4: 0, mean 2.44)") in lines  # fmt: skip
     assert lines[-1] == "their fitness: median 1.88 m, range 0.75-3.00 m"
 
@@ -139,4 +149,4 @@ def test_interim_script_reads_an_exp1_database(db):
     out = subprocess.run([sys.executable, str(script), "--db", str(db)], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert out.stdout.startswith("2 seeds at generations 0-0..1 (9 genomes)")
-    assert "actuated leg sets: population mean" in out.stdout
+    assert "actuated types: population mean" in out.stdout

@@ -189,14 +189,14 @@ SET_COLOURS = {"torso": "tab:orange", "upper_hip": "tab:blue", "lower_hip": "tab
 
 
 def actuation_count_figure(counts, path: Path) -> Path:
-    """Actuated leg sets per generation (each seed thin, mean over seeds thick, the seeds' generation
+    """Actuated types per generation (each seed thin, mean over seeds thick, the seeds' generation
     bests dashed, the paper's best 9 dotted) and each joint set's actuated share (mean over seeds): an
     :class:`~ppdw_evolve.report.actuation_count.ActuationCounts`."""
-    from ppdw_evolve.report.actuation_count import BIPED_SETS, paper_leg_counts, random_prior
+    from ppdw_evolve.report.actuation_count import BIPED_SETS, paper_type_counts, random_prior
 
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     g = np.arange(counts.generations)
-    mean = counts.mean_legs()
+    mean = counts.mean_types()
     for row in mean:
         top.plot(g, row, color="0.6", lw=0.4, alpha=0.5)
     top.plot(g, np.nanmean(mean, axis=0), color="black", lw=2, label="population (mean over seeds)")
@@ -204,14 +204,14 @@ def actuation_count_figure(counts, path: Path) -> Path:
         g, [counts.best_mean(i) for i in g], color="tab:purple", lw=1.2, ls="--", label="generation bests"
     )
     top.axhline(
-        float(np.mean(paper_leg_counts())), color="tab:brown", ls=":", label="paper's best 9 (Table 6)"
+        float(np.mean(paper_type_counts())), color="tab:brown", ls=":", label="paper's best 9 (Table 6)"
     )
     _, prior = random_prior()
     top.axhline(
         float((prior * np.arange(prior.size)).sum()), color="0.4", ls="-.", lw=0.8, label="random genome"
     )
     top.set_ylim(0, 4)
-    top.set_ylabel("actuated leg sets (of 4)")
+    top.set_ylabel("actuated types (of 4: torso, hip, knee, ankle)")
     top.set_title(f"actuated joint sets per generation ({len(counts.seeds)} seeds)", fontsize=9)
     top.legend(fontsize=7, ncol=2)
     for name, share in zip(BIPED_SETS, counts.set_share().T, strict=True):

@@ -12,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 from ppdw_sim.description.genome import BIPED_SETS
 
-from ppdw_evolve.report.actuation_count import LEG_SETS, ActuationCounts, paper_leg_counts
+from ppdw_evolve.report.actuation_count import TYPES as PAPER_TYPES
+from ppdw_evolve.report.actuation_count import ActuationCounts, paper_type_counts, type_count
 from ppdw_evolve.report.markdown import pct
 from ppdw_evolve.report.type_share import END_LABELS, ENDS, TYPES, TypeShares
 
@@ -131,7 +132,7 @@ def interim_lines(shares: TypeShares) -> list[str]:
 
 
 def exp1_lines(counts: ActuationCounts) -> list[str]:
-    """Plain-text lines of an exp1 run (each joint set's type free) in progress: the actuated leg sets
+    """Plain-text lines of an exp1 run (each joint set's type free) in progress: the actuated types
     of the population and of the seeds' generation bests, each set's actuated share and each seed's
     best fitness so far at every STEP-th generation, and the seeds' best walkers so far."""
     committed = counts.genomes > 0
@@ -140,13 +141,13 @@ def exp1_lines(counts: ActuationCounts) -> list[str]:
     latest = [int(np.flatnonzero(c)[-1]) for c in committed]
     common = int(committed.all(axis=0).sum())
     gens = sorted({*range(0, max(common - 1, 0) + 1, STEP), max(common - 1, 0)})
-    mean, share = counts.mean_legs(), counts.set_share()
+    mean, share = counts.mean_types(), counts.set_share()
     best = np.where(committed, counts.best_fitness, -np.inf)
     so_far = np.maximum.accumulate(best, axis=1)
     lines = [
         f"{len(counts.seeds)} seeds at generations 0-{min(latest)}..{max(latest)} ({int(counts.genomes.sum()):,} genomes)",
         "",
-        "generation | actuated leg sets: population mean | generation bests' mean | "
+        "generation | actuated types: population mean | generation bests' mean | "
         + " | ".join(f"{s} actuated" for s in BIPED_SETS) + " | each seed's best so far (m): median [range]",
     ]  # fmt: skip
     for g in gens:
@@ -159,16 +160,16 @@ def exp1_lines(counts: ActuationCounts) -> list[str]:
     for i in range(len(counts.seeds)):
         g = int(np.argmax(best[i]))
         walkers.append((float(best[i, g]), counts.best_sets[i, g]))
-    legs = [sum(s in sets for s in LEG_SETS) for _, sets in walkers]
+    n_types = [type_count(sets) for _, sets in walkers]
     fitness = np.array([f for f, _ in walkers])
     hip = sum(1 for _, sets in walkers if {"upper_hip", "lower_hip"} & set(sets))
     torso = sum(1 for _, sets in walkers if "torso" in sets)
-    paper = paper_leg_counts()
+    paper = paper_type_counts()
     return lines + [
         "",
         f"best walkers so far ({len(walkers)} seeds): hip (upper or lower) actuated in {hip}, torso in {torso}",
-        "their actuated leg sets: " + ", ".join(f"{k}: {legs.count(k)}" for k in range(len(LEG_SETS) + 1))
-        + f" (mean {np.mean(legs):.2f}; the paper's best 9: "
-        + ", ".join(f"{k}: {paper.count(k)}" for k in range(len(LEG_SETS) + 1)) + f", mean {np.mean(paper):.2f})",
+        "their actuated types: " + ", ".join(f"{k}: {n_types.count(k)}" for k in range(len(PAPER_TYPES) + 1))
+        + f" (mean {np.mean(n_types):.2f}; the paper's best 9: "
+        + ", ".join(f"{k}: {paper.count(k)}" for k in range(len(PAPER_TYPES) + 1)) + f", mean {np.mean(paper):.2f})",
         f"their fitness: median {_m(float(np.median(fitness)))} m, range {_m(fitness.min())}-{_m(fitness.max())} m",
     ]  # fmt: skip
