@@ -40,8 +40,9 @@ TABLE6 = (
 The paper's caption adds "calculated with average torque 25 [Nm]"."""
 
 TABLE7 = {"torso": None, "upper_hip": 4, "lower_hip": 1, "knee": 7, "ankle": 2}
-"""Table 7: compliant joints among the best 9 (the paper has no torso column). Counted per
-contralateral set: 9 walkers x 4 sets - 22 actuated sets (Table 6) = 14 = 4 + 1 + 7 + 2."""
+"""Table 7: compliant joints among the best 9 (the paper has no torso column). Its total matches
+Table 6's count of actuated types: 9 walkers x 4 types - 22 actuated (Table 6) = 14 = 4 + 1 + 7 + 2,
+though Table 7 lists the hip as upper and lower sets."""
 
 TABLE8 = {"free": 3, "suspension": 5, "fixed": 6}
 """Table 8. The text prints no number for free joints; 3 = 14 compliant joints (Table 7) - 5 - 6."""
