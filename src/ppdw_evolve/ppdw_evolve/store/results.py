@@ -1,18 +1,6 @@
 """Results that survive a crash: one SQLite database (WAL) per evolution run.
 
-Tables (schema version :data:`SCHEMA_VERSION`, kept in ``meta``):
-
-* ``run`` (one row): config name, body, config source path, full config JSON, code version, start time.
-* ``session``: one row per open for writing (new or resume) with its code version and time.
-* ``generation``: per (seed, generation): best/mean/worst fitness (m), evaluations run, wall time (s).
-* ``individual``: per (seed, generation, idx): loci JSON, parent index and copy flag, the main result
-  columns (fitness, distance_m, energy_paper_j, ...), and the whole result dict as JSON.
-* ``ga_state``: per (seed, generation): JSON the GA needs to check a resume (digest of the next
-  population).
-* ``trial`` (schema 2): measured runs of a built walker (``trial`` CLI): seed, the walker it was
-  (generation, index of that seed's best when recorded), distance (m), duration (s), notes, time.
-  A schema-1 database opens as it is for reading (no trials) and gains the table when opened for
-  writing (:data:`MIGRATIONS`).
+The tables are described in store/schema.py.
 
 Each generation (its individuals, generation row and GA state) is committed in one transaction, so a
 crash at any moment leaves only whole generations. Open with :meth:`ResultsStore.create` (refuses a
@@ -45,7 +33,7 @@ from ppdw_evolve.store.errors import (
 from ppdw_evolve.store.queries import ResultsQueries
 from ppdw_evolve.store.run_config import code_version, config_diff, config_payload, with_new_defaults
 from ppdw_evolve.store.run_lock import RunLock, RunLockedError
-from ppdw_evolve.store.schema import MIGRATIONS, RESULT_COLUMNS, SCHEMA_SQL, SCHEMA_VERSION
+from ppdw_evolve.store.schema import RESULT_COLUMNS, SCHEMA_VERSION, checked_version, create_tables
 
 __all__ = [  # the names the rest of ppdw imports from here
     "RESULT_COLUMNS",
@@ -221,48 +209,20 @@ class ResultsStore(ResultsQueries):
             conn.execute("PRAGMA journal_mode=WAL")
             conn.execute("PRAGMA synchronous=FULL")
             if store._check_schema(allow_empty=True) is None:
-                conn.executescript(
-                    f"BEGIN IMMEDIATE;{SCHEMA_SQL}INSERT INTO meta VALUES ('schema_version', '{SCHEMA_VERSION}');COMMIT;"
-                )
+                create_tables(conn)
         except BaseException:
             conn.close()
             raise
         return store
 
     def _check_schema(self, allow_empty: bool) -> int | None:
-        """The schema version; None for an empty database (only if ``allow_empty``)."""
+        """The schema version (migrating an older one when writable); None for an empty database (only
+        if ``allow_empty``). Closes the store and raises SchemaError for a file it cannot read."""
         try:
-            tables = {r[0] for r in self._conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
-        except sqlite3.DatabaseError as exc:
+            return checked_version(self._conn, self.path, readonly=self.readonly, allow_empty=allow_empty)
+        except BaseException:
             self.close()
-            raise SchemaError(f"{self.path} is not an SQLite database: {exc}") from exc
-        if not tables and allow_empty:
-            return None
-        if "meta" not in tables:
-            self.close()
-            raise SchemaError(f"{self.path} is not a ppdw results database (no meta table)")
-        row = self._conn.execute("SELECT value FROM meta WHERE key='schema_version'").fetchone()
-        known = [str(v) for v in range(1, SCHEMA_VERSION + 1)]
-        if row is None or row[0] not in known:
-            found = "none" if row is None else row[0]
-            self.close()
-            raise SchemaError(
-                f"{self.path} has results schema version {found}; this ppdw_evolve reads versions "
-                f"1-{SCHEMA_VERSION} (use the matching ppdw version, or start a new database)"
-            )
-        version = int(row[0])
-        if version < SCHEMA_VERSION and not self.readonly:
-            with self._transaction():
-                for v in range(version, SCHEMA_VERSION):
-                    for statement in MIGRATIONS[v].split(";"):
-                        if statement.strip():
-                            self._conn.execute(statement)
-                self._conn.execute(
-                    "UPDATE meta SET value=? WHERE key='schema_version'", (str(SCHEMA_VERSION),)
-                )
-            log.info("results database %s: schema %d -> %d", self.path, version, SCHEMA_VERSION)
-            version = SCHEMA_VERSION
-        return version
+            raise
 
     @contextlib.contextmanager
     def _transaction(self) -> Iterator[None]:
