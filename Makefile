@@ -148,10 +148,13 @@ report-exp2_converged report-exp2_torso_pinned report-exp1b_active_converged $(a
 	mkdir -p $(CONVERGED) && $(SETUP) && $(call restore_db,$*) && \
 	  $(EVOLVE)/report --db $(CONVERGED)/$*.sqlite --out docs/replication/$* --workers 2
 
+# Figs. 6-7 take the active-only walker from exp1b_active_converged when this clone has its database or
+# archive (in progress or complete: the report says which); before exp1b has started, from exp1 itself.
 report-exp1_converged: build
 	mkdir -p $(CONVERGED) && $(SETUP) && $(call restore_db,exp1_converged) && \
-	  $(call restore_db,exp1b_active_converged) && $(EVOLVE)/report --db $(CONVERGED)/exp1_converged.sqlite \
-	  --active-db $(CONVERGED)/exp1b_active_converged.sqlite --out docs/replication/exp1_converged --workers 2
+	  $(call restore_db,exp1b_active_converged) && active=$(CONVERGED)/exp1b_active_converged.sqlite && \
+	  $(EVOLVE)/report --db $(CONVERGED)/exp1_converged.sqlite $$([ -e $$active ] && echo --active-db $$active) \
+	  --out docs/replication/exp1_converged --workers 2
 
 # The paper-vs-runs table of docs/replication/README.md, from each run's summary.json (run after a report-*):
 # the converged runs and the first torso-pinned run (stuck rule per 1 s window), kept as evidence.

@@ -299,3 +299,24 @@ def test_goals_apply_only_where_they_can_be_judged():
     assert goals.goals(base | {"pinned_type": ""})[0]["met"] is True  # the config's unset value
     unswept = goals.goals(base | {"convergence": None, "best_by_type": None})
     assert [g["met"] for g in unswept] == [None, True, None, None]
+
+
+def test_figs67_say_when_the_active_only_run_is_still_in_progress(runs, tmp_path):
+    """make report-exp1_converged may run while exp1b is still evolving: Figs. 6-7 must say so."""
+    import shutil
+    import sqlite3
+
+    partial = tmp_path / "active_partial.sqlite"
+    shutil.copy(runs["active"], partial)
+    with sqlite3.connect(partial) as conn:  # drop seed 1's last generation: the run is not complete
+        for table in ("individual", "generation", "ga_state"):
+            conn.execute(f"DELETE FROM {table} WHERE seed = 1 AND generation = 1")
+    note = "That run is still in progress: this is its best walker so far."
+    for active, expected in ((runs["active"], False), (partial, True)):
+        out = tmp_path / active.stem
+        argv = ["--db", str(runs["exp2"]), "--out", str(out), "--active-db", str(active), "--no-render",
+                "--no-robustness"]  # fmt: skip
+        assert report_cli.main(argv) == 0
+        lines = (out / "report.md").read_text().splitlines()
+        active_line = next(line for line in lines if line.startswith("- active-only walker: seed"))
+        assert (note in active_line) is expected, active_line

@@ -44,8 +44,9 @@ def section(run: data.RunData, active_run: data.RunData | None, out: Path) -> li
         name = f"{label} (seed {w.seed}, {w.actuated_type} actuated, fitness {w.fitness:.2f} m)"
         trajs.append(record_trajectory(w.spec, src.config, name))
         used.append(w)
+        unfinished = "" if src.complete else " That run is still in progress: this is its best walker so far."
         notes.append(f"- {label}: seed {w.seed} of `{src.info['config_name']}` ({src.config.duration_s:g} s "
-                     f"episodes), {w.status}, fitness {w.fitness:.2f} m.")  # fmt: skip
+                     f"episodes), {w.status}, fitness {w.fitness:.2f} m.{unfinished}")  # fmt: skip
     if not trajs:
         return head + notes + [""]
     figs.fig6_angles(trajs, out / "fig6_angles.png")
