@@ -72,8 +72,26 @@ def test_report_targets_rebuild_each_runs_database_from_its_archive_then_read_it
         report = line.index("/report --db")
         assert 0 <= line.find(restore_words(run, tmp_path)) < report  # a fresh clone reports from the archive
         if run == "exp1_converged":  # Figs. 6-7's active-only walker: the exp1b run of the same budget
-            assert f"--active-db {tmp_path}/exp1b_active_converged.sqlite" in line
             assert 0 <= line.find(restore_words("exp1b_active_converged", tmp_path)) < report
+            assert exp1_report_args(line, tmp_path) == [f"--db {tmp_path}/exp1_converged.sqlite"]
+            (tmp_path / "exp1b_active_converged.sqlite").touch()  # restored from its archive, or run here
+            assert exp1_report_args(line, tmp_path) == [
+                f"--db {tmp_path}/exp1_converged.sqlite --active-db {tmp_path}/exp1b_active_converged.sqlite"
+            ]
+
+
+def exp1_report_args(line: str, results: Path) -> list[str]:
+    """What `make report-exp1_converged`'s report command gets before --out, run by bash with the report
+    executable replaced by echo: --active-db only when exp1b's database exists (before exp1b has run,
+    Figs. 6-7 take the active-only walker from exp1 itself)."""
+    command = line[line.index("active=") :].replace(
+        "ros_ws/install/ppdw_evolve/lib/ppdw_evolve/report", "echo"
+    )
+    out = subprocess.run(
+        ["bash", "-c", command], capture_output=True, text=True, timeout=30, check=True
+    ).stdout
+    assert str(results) in out, out
+    return [x.split(" --out ")[0] for x in out.splitlines()]
 
 
 def test_replicate_converged_runs_exp2_and_its_torso_pinned_twin_first_and_archive_converged_covers_every_run(
