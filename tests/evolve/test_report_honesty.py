@@ -10,7 +10,7 @@ import pytest
 from ppdw_evolve.report import figs67, ordering
 from ppdw_evolve.report.data import RunData, Walker, classify_compliance, compliant_sets
 from ppdw_evolve.report.markdown import table8
-from ppdw_evolve.report.selection import best_compliant_knee
+from ppdw_evolve.report.selection import best_compliant_knee, knee_class
 from ppdw_evolve.report.sensitivity import RandomCompletion, SettingSummary, fixed_share_lines
 from ppdw_evolve.report.tables import random_class_shares, table8_counts
 from ppdw_sim.description.families import decode
@@ -138,6 +138,32 @@ def test_figs67_compliant_walker_is_one_whose_knee_is_compliant(tmp_path):
     run.walkers = [knee_driven]
     text = "\n".join(figs67.section(run, None, tmp_path))
     assert "**No walker of this run has a compliant knee**" in text and "(seed 0) drives its knee" in text
+
+
+def test_figs67_prefer_a_knee_that_can_swing_free_or_suspension_to_a_fixed_one(tmp_path):
+    """A fixed compliant knee (Ce > 100 or Cv >= 10) barely moves, so it cannot show the paper's passive knee."""
+
+    def walker(seed, fitness, knee_locus, terminated=None):
+        loci = named_loci("biped", exact={"knee.actuated": -1.0, "upper_hip.actuated": 1.0,
+                                          "knee.elasticity": knee_locus, "knee.viscosity": -0.5},
+                          suffix={"actuated": -1.0})  # fmt: skip
+        result = {"fitness": fitness, "distance_m": fitness, "sim_time_s": 6.0, "terminated": terminated}
+        return Walker(seed, 0, 0, loci, result, decode("biped", loci))
+
+    fixed, free = walker(4, 6.0, knee_locus=0.9), walker(5, 3.0, knee_locus=-0.5)
+    crawled_free = walker(6, 8.0, knee_locus=-0.5, terminated="crawled")
+    assert [knee_class(w) for w in (fixed, free)] == ["fixed", "free"]
+    assert best_compliant_knee([fixed, free, crawled_free]) == (free, True)
+    assert best_compliant_knee([fixed, crawled_free]) == (fixed, True)  # completing the episode comes first
+    assert best_compliant_knee([crawled_free]) == (crawled_free, True)
+    assert best_compliant_knee([fixed]) == (fixed, True)
+    config = config_from_dict({"name": "figs67", "body": "biped", "duration_s": 0.3})
+    run = RunData("x.sqlite", {"config_name": "figs67"}, config, [4, 5], {}, [fixed, free])
+    text = "\n".join(figs67.section(run, None, tmp_path))
+    assert "compliant walker: seed 5 " in text and "Its knee is free (Table 8: Ce 0.316 N m/rad" in text
+    run.walkers = [fixed]
+    text = "\n".join(figs67.section(run, None, tmp_path))
+    assert "Its knee is fixed" in text and "no walker of this run has a free or suspension knee" in text
 
 
 def test_hip_passive_swing_rows_for_single_actuator_walkers_with_compliant_hips():

@@ -1,9 +1,10 @@
 """Figs. 6 and 7 (section 3.3): hip and knee angles and their spectra of the compliant walker and the
 active-only walker, with a table of each joint's swing, dominant frequency and 2 Hz amplitude.
 
-The compliant walker is the best one whose knee is compliant (the paper's is); when no walker has a
-compliant knee the best walker with any compliant joint is shown and the caption says its knee is an
-oscillator, so its knee spectrum cannot show passive knee swing.
+The compliant walker is the best one whose knee is compliant (the paper's is), free or suspension
+before fixed (selection.best_compliant_knee); when no walker has a compliant knee the best walker
+with any compliant joint is shown and the caption says its knee is an oscillator, so its knee
+spectrum cannot show passive knee swing.
 """
 
 from __future__ import annotations
@@ -74,9 +75,17 @@ def section(run: data.RunData, active_run: data.RunData | None, out: Path) -> li
     if compliant is None:
         caption = "No walker of this run has a compliant joint."
     elif knee_compliant:
+        knee, cls = compliant.compliant_sets[selection.KNEE_SET], selection.knee_class(compliant)
         caption = (
             f"The compliant walker (seed {compliant.seed}) is the best walker whose knee is compliant, as "
-            "the paper's is, so its knee moves only as the body and ground move it."
+            f"the paper's is, so its knee moves only as the body and ground move it. Its knee is {cls} "
+            f"(Table 8: Ce {knee.elasticity:.3g} N m/rad, Cv {knee.viscosity:.3g} N m s/rad)"
+            + (
+                "; no walker of this run has a free or suspension knee that completed its nominal episode, "
+                "and a fixed knee barely swings, so its spectrum shows little of the paper's passive knee."
+                if cls == "fixed"
+                else "; a free or suspension knee is preferred to a fixed one, which barely swings."
+            )
         )
     else:
         caption = (

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from ppdw_evolve.report.data import Walker
+from ppdw_evolve.report.data import Walker, classify_compliance
 
 KNEE_SET = "knee"
 """The knee joint set's name (a compliant knee is what Figs. 6-7 read)."""
@@ -21,14 +21,33 @@ def best_compliant(walkers: Sequence[Walker]) -> Walker | None:
     return _best([w for w in walkers if w.compliant_sets])
 
 
+def knee_class(walker: Walker) -> str | None:
+    """Table 8's class of the walker's compliant knee ('free', 'suspension', 'fixed'), or None if the knee
+    is an oscillator."""
+    knee = walker.compliant_sets.get(KNEE_SET)
+    return None if knee is None else classify_compliance(knee.elasticity, knee.viscosity)
+
+
 def best_compliant_knee(walkers: Sequence[Walker]) -> tuple[Walker | None, bool]:
-    """Figs. 6-7's compliant walker: the best walker whose knee is compliant (one whose nominal episode
-    completed and is no exploit, if there is one: a robust run's fitness is its worst world), and True;
-    if none has a compliant knee, the best walker with any compliant joint, and False (its knee is an
-    oscillator, so its knee spectrum says nothing about passive knee swing)."""
+    """Figs. 6-7's compliant walker: the best walker whose knee is compliant, and True; if none has a
+    compliant knee, the best walker with any compliant joint, and False (its knee is an oscillator, so
+    its knee spectrum says nothing about passive knee swing).
+
+    Among compliant knees, in this order: a walker whose nominal episode completed and is no exploit
+    (the figures re-run that episode; a robust run's fitness is its worst world) and whose knee is free
+    or suspension (a "fixed" knee, Ce > 100 or Cv >= 10, barely moves);
+    a plausible walker with a fixed knee; any free or suspension knee; any compliant knee."""
     knees = [w for w in walkers if KNEE_SET in w.compliant_sets]
-    knee = _best([w for w in knees if w.plausible_walker] or knees)  # the figures re-run its nominal episode
-    return (knee, True) if knee is not None else (best_compliant(walkers), False)
+    moving = [w for w in knees if knee_class(w) != "fixed"]
+    for pool in (
+        [w for w in moving if w.plausible_walker],
+        [w for w in knees if w.plausible_walker],
+        moving,
+        knees,
+    ):
+        if pool:
+            return _best(pool), True
+    return best_compliant(walkers), False
 
 
 def best_active(walkers: Sequence[Walker]) -> Walker | None:
