@@ -81,10 +81,11 @@ def section(run: data.RunData, active_run: data.RunData | None, out: Path) -> li
             f"the paper's is, so its knee moves only as the body and ground move it. Its knee is {cls} "
             f"(Table 8: Ce {knee.elasticity:.3g} N m/rad, Cv {knee.viscosity:.3g} N m s/rad)"
             + (
-                "; no walker of this run has a free or suspension knee that completed its nominal episode, "
-                "and a fixed knee barely swings, so its spectrum shows little of the paper's passive knee."
+                "; no walker of this run has a free or suspension knee that completed its nominal episode. "
+                "A fixed knee is stiff (Ce > 100) or heavily damped (Cv >= 10), so it swings less than a free "
+                "knee would."
                 if cls == "fixed"
-                else "; a free or suspension knee is preferred to a fixed one, which barely swings."
+                else "; a free or suspension knee is preferred to a fixed one, which is stiff or heavily damped."
             )
         )
     else:

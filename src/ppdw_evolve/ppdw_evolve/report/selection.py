@@ -35,7 +35,7 @@ def best_compliant_knee(walkers: Sequence[Walker]) -> tuple[Walker | None, bool]
 
     Among compliant knees, in this order: a walker whose nominal episode completed and is no exploit
     (the figures re-run that episode; a robust run's fitness is its worst world) and whose knee is free
-    or suspension (a "fixed" knee, Ce > 100 or Cv >= 10, barely moves);
+    or suspension (a "fixed" knee, Ce > 100 or Cv >= 10, is stiff or heavily damped);
     a plausible walker with a fixed knee; any free or suspension knee; any compliant knee."""
     knees = [w for w in walkers if KNEE_SET in w.compliant_sets]
     moving = [w for w in knees if knee_class(w) != "fixed"]
