@@ -226,3 +226,13 @@ def test_interim_script_reads_a_live_database_and_its_archive(db, tmp_path):
     )
     assert missing.returncode == 1 and "none.sqlite: no such database" in missing.stderr
     assert not (tmp_path / "none.sqlite").exists()
+
+
+def test_the_per_generation_tables_print_the_milestones_and_the_last_generation():
+    from ppdw_evolve.report.markdown import milestone_generations
+
+    assert milestone_generations(0) == []
+    assert milestone_generations(1) == [0]
+    assert milestone_generations(7) == [0, 1, 2, 5, 6]
+    assert milestone_generations(11) == [0, 1, 2, 5, 10]  # the last one is a milestone: printed once
+    assert milestone_generations(100) == [0, 1, 2, 5, 10, 20, 50, 99]

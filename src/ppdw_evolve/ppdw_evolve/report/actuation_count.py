@@ -32,8 +32,6 @@ BODY = "biped"
 """The family whose joint sets each carry an ``<set>.actuated`` switch (exp1)."""
 TYPES = ("torso", "hip", "knee", "ankle")
 """The paper's four joint types that Table 6's "Number of Actuated DOFs" counts (hip: upper or lower)."""
-MILESTONES = (0, 1, 2, 5, 10, 20, 50, 99, 199)
-"""Generations shown in the section's table (those the run has, plus its last)."""
 
 
 def paper_type_counts() -> list[int]:
@@ -63,6 +61,11 @@ def random_prior() -> tuple[dict[str, float], np.ndarray]:
         sets = tuple(s for s, a in zip(BIPED_SETS, pattern, strict=True) if a)
         dist[type_count(sets)] += math.prod(on[s] if s in sets else 1.0 - on[s] for s in BIPED_SETS)
     return on, dist
+
+
+def mean_of(dist: np.ndarray) -> float:
+    """The mean actuated types of a distribution over 0..4 types (e.g. :func:`random_prior`'s)."""
+    return float((dist * np.arange(dist.size)).sum())
 
 
 @dataclass
@@ -189,13 +192,12 @@ def section(run: data.RunData, out: Path) -> list[str]:
     write_csv(counts, out / "actuation_count.csv")
     on, prior = random_prior()
     mean, sets = counts.mean_types(), counts.set_share()
-    gens = sorted({g for g in MILESTONES if g < counts.generations} | {counts.generations - 1})
+    gens = md.milestone_generations(counts.generations)
     ks = range(len(TYPES) + 1)
     rows = [[g, counts.seeds_at(g), md.fmt(float(np.nanmean(mean[:, g]))), md.fmt(counts.best_mean(g)),
              *(md.pct(sets[g, j]) for j in range(len(BIPED_SETS))), *(md.pct(x) for x in counts.count_share(g))]
             for g in gens]  # fmt: skip
-    prior_mean = float((prior * np.arange(prior.size)).sum())
-    rows.append(["random genome (decoder, exact)", "-", md.fmt(prior_mean), "-", *(md.pct(on[s]) for s in BIPED_SETS),
+    rows.append(["random genome (decoder, exact)", "-", md.fmt(mean_of(prior)), "-", *(md.pct(on[s]) for s in BIPED_SETS),
                  *(md.pct(x) for x in prior)])  # fmt: skip
     ref = paper_type_counts()
     ref_dist = [sum(k == c for c in ref) / len(ref) for k in ks]

@@ -22,9 +22,6 @@ from ppdw_evolve.report import data, tables
 from ppdw_evolve.report import markdown as md
 from ppdw_evolve.store.results import ResultsStore
 
-MILESTONES = (0, 1, 2, 5, 10, 20, 50, 99, 199)
-"""Generations counted (those the run has, plus its last)."""
-
 
 def class_counts(config: ExperimentConfig, genomes: Iterable[Sequence[float]]) -> Counter:
     """Table 8 classes of every compliant joint set (one per contralateral pair) of these genomes,
@@ -41,7 +38,7 @@ def read_class_counts(path: str | Path, config: ExperimentConfig) -> dict[int, t
     committed, and at that last one (a generation counts the seeds that committed it)."""
     with ResultsStore.open_readonly(path) as store:
         last = max((len(store.generation_rows(s)) - 1 for s in store.seeds()), default=-1)
-        wanted = {g for g in MILESTONES if g <= last} | ({last} if last >= 0 else set())
+        wanted = set(md.milestone_generations(last + 1))
         genomes: dict[int, list[list[float]]] = {g: [] for g in sorted(wanted)}
         for _seed, gen, _idx, loci in store.individual_columns(("loci",), generations=wanted):
             genomes[gen].append(json.loads(loci))

@@ -192,7 +192,7 @@ def actuation_count_figure(counts, path: Path) -> Path:
     """Actuated types per generation (each seed thin, mean over seeds thick, the seeds' generation
     bests dashed, the paper's best 9 dotted) and each joint set's actuated share (mean over seeds): an
     :class:`~ppdw_evolve.report.actuation_count.ActuationCounts`."""
-    from ppdw_evolve.report.actuation_count import BIPED_SETS, paper_type_counts, random_prior
+    from ppdw_evolve.report.actuation_count import BIPED_SETS, mean_of, paper_type_counts, random_prior
 
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     g = np.arange(counts.generations)
@@ -207,9 +207,7 @@ def actuation_count_figure(counts, path: Path) -> Path:
         float(np.mean(paper_type_counts())), color="tab:brown", ls=":", label="paper's best 9 (Table 6)"
     )
     _, prior = random_prior()
-    top.axhline(
-        float((prior * np.arange(prior.size)).sum()), color="0.4", ls="-.", lw=0.8, label="random genome"
-    )
+    top.axhline(mean_of(prior), color="0.4", ls="-.", lw=0.8, label="random genome")
     top.set_ylim(0, 4)
     top.set_ylabel("actuated types (of 4: torso, hip, knee, ankle)")
     top.set_title(f"actuated joint sets per generation ({len(counts.seeds)} seeds)", fontsize=9)

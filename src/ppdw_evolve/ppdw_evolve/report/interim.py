@@ -14,6 +14,7 @@ from ppdw_sim.description.genome import BIPED_SETS
 
 from ppdw_evolve.report.actuation_count import TYPES as PAPER_TYPES
 from ppdw_evolve.report.actuation_count import ActuationCounts, paper_type_counts, type_count
+from ppdw_evolve.report.data import paper_types
 from ppdw_evolve.report.markdown import pct
 from ppdw_evolve.report.type_share import END_LABELS, ENDS, TYPES, TypeShares
 
@@ -162,7 +163,7 @@ def exp1_lines(counts: ActuationCounts) -> list[str]:
         walkers.append((float(best[i, g]), counts.best_sets[i, g]))
     n_types = [type_count(sets) for _, sets in walkers]
     fitness = np.array([f for f, _ in walkers])
-    hip = sum(1 for _, sets in walkers if {"upper_hip", "lower_hip"} & set(sets))
+    hip = sum(1 for _, sets in walkers if "hip" in paper_types(sets))
     torso = sum(1 for _, sets in walkers if "torso" in sets)
     paper = paper_type_counts()
     return lines + [

@@ -37,6 +37,18 @@ def sci(x: float) -> str:
     return f"{x:.2g}" if 0.1 <= abs(x) < 1000 else f"{x:.1e}"
 
 
+MILESTONES = (0, 1, 2, 5, 10, 20, 50, 99, 199)
+"""The generations a per-generation table prints (with the last one committed)."""
+
+
+def milestone_generations(generations: int) -> list[int]:
+    """The :data:`MILESTONES` below ``generations`` and the last one (``generations - 1``), in order;
+    [] for no generation."""
+    if generations <= 0:
+        return []
+    return sorted({g for g in MILESTONES if g < generations} | {generations - 1})
+
+
 def partial_generations(first: int | None, generations: int) -> str:
     """ " Generation(s) ... not yet committed by every seed (a run in progress)" for a run whose
     generations from ``first`` on some seed lacks (of ``generations`` columns), "" if ``first`` is None."""

@@ -32,8 +32,6 @@ END_LABELS = {
     "stuck": "stuck",
     "unstable": "unstable",
 }
-MILESTONES = (0, 1, 2, 5, 10, 20, 50, 99, 199)
-"""Generations shown in the section's table (those the run has, plus its last)."""
 
 
 @dataclass
@@ -172,14 +170,14 @@ def section(run: data.RunData, out: Path) -> list[str]:
     figs.type_share_figure(shares, out / "type_share.png")
     write_csv(shares, out / "type_share.csv")
     mean, ended = shares.mean_share(), shares.end_share()
-    gens = [g for g in MILESTONES if g < shares.generations] + [shares.generations - 1]
+    gens = md.milestone_generations(shares.generations)
     rows = []
-    for g in sorted(set(gens)):
+    for g in gens:
         cells = [f"{md.pct(mean[g, t])} ({md.pct(ended[g, t, 0])})" for t in range(len(TYPES))]
         rows.append([g, int(shares.committed[:, g].sum()), *cells])
     med, present = shares.median_best()
     best_rows = [[g, *(f"{md.fmt(float(med[g, t])) if present[g, t] else '-'} ({int(present[g, t])})" for t in range(len(TYPES)))]
-                 for g in sorted(set(gens))]  # fmt: skip
+                 for g in gens]  # fmt: skip
     gone = shares.first_absent("torso")
     lost = sorted(g for g in gone.values() if g is not None)
     median = f"{np.median(lost):g}" if lost else "-"
