@@ -17,7 +17,7 @@ import json
 import logging
 import math
 import sqlite3
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -33,7 +33,13 @@ from ppdw_evolve.store.errors import (
 from ppdw_evolve.store.queries import ResultsQueries
 from ppdw_evolve.store.run_config import code_version, config_diff, config_payload, with_new_defaults
 from ppdw_evolve.store.run_lock import RunLock, RunLockedError
-from ppdw_evolve.store.schema import RESULT_COLUMNS, SCHEMA_VERSION, checked_version, create_tables
+from ppdw_evolve.store.schema import (
+    RESULT_COLUMNS,
+    SCHEMA_VERSION,
+    checked_version,
+    create_tables,
+    transaction,
+)
 
 __all__ = [  # the names the rest of ppdw imports from here
     "RESULT_COLUMNS",
@@ -224,16 +230,9 @@ class ResultsStore(ResultsQueries):
             self.close()
             raise
 
-    @contextlib.contextmanager
-    def _transaction(self) -> Iterator[None]:
+    def _transaction(self) -> contextlib.AbstractContextManager[None]:
         """BEGIN IMMEDIATE ... COMMIT, or ROLLBACK on any exception."""
-        self._conn.execute("BEGIN IMMEDIATE")
-        try:
-            yield
-        except BaseException:
-            self._conn.execute("ROLLBACK")
-            raise
-        self._conn.execute("COMMIT")
+        return transaction(self._conn)
 
     def _has_run(self) -> bool:
         return self._conn.execute("SELECT COUNT(*) FROM run").fetchone()[0] > 0

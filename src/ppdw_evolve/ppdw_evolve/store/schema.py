@@ -18,8 +18,10 @@ Tables (schema version :data:`SCHEMA_VERSION`, kept in ``meta``):
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import sqlite3
+from collections.abc import Iterator
 from pathlib import Path
 
 from ppdw_evolve.store.errors import SchemaError
@@ -74,6 +76,18 @@ MIGRATIONS = {1: TRIAL_TABLE_SQL}
 """SQL that takes a database from schema version N to N + 1."""
 
 
+@contextlib.contextmanager
+def transaction(conn: sqlite3.Connection) -> Iterator[None]:
+    """BEGIN IMMEDIATE ... COMMIT on ``conn`` (opened with isolation_level=None), or ROLLBACK on any exception."""
+    conn.execute("BEGIN IMMEDIATE")
+    try:
+        yield
+    except BaseException:
+        conn.execute("ROLLBACK")
+        raise
+    conn.execute("COMMIT")
+
+
 def create_tables(conn: sqlite3.Connection) -> None:
     """Write this schema's tables and version into the empty database behind ``conn``."""
     conn.executescript(
@@ -104,17 +118,12 @@ def checked_version(conn: sqlite3.Connection, path: Path, *, readonly: bool, all
         )
     version = int(row[0])
     if version < SCHEMA_VERSION and not readonly:
-        conn.execute("BEGIN IMMEDIATE")
-        try:
+        with transaction(conn):
             for v in range(version, SCHEMA_VERSION):
                 for statement in MIGRATIONS[v].split(";"):
                     if statement.strip():
                         conn.execute(statement)
             conn.execute("UPDATE meta SET value=? WHERE key='schema_version'", (str(SCHEMA_VERSION),))
-        except BaseException:
-            conn.execute("ROLLBACK")
-            raise
-        conn.execute("COMMIT")
         log.info("results database %s: schema %d -> %d", path, version, SCHEMA_VERSION)
         version = SCHEMA_VERSION
     return version
