@@ -107,12 +107,13 @@ def test_sensitivity_prints_the_decoders_fixed_share_and_the_sampled_one():
     )
 
 
-def _biped_walker(seed, fitness, knee_actuated):
-    loci = named_loci("biped", exact={"knee.actuated": 1.0 if knee_actuated else -1.0, "upper_hip.actuated": 1.0},
-                      suffix={"actuated": -1.0})  # fmt: skip
+def _biped_walker(seed, fitness, knee_actuated, knee_loci=None, sim_time_s=0.3, terminated=None):
+    """A biped walker with its upper hip actuated; ``knee_loci``: the knee's elasticity / viscosity genes."""
+    exact = {"knee.actuated": 1.0 if knee_actuated else -1.0, "upper_hip.actuated": 1.0, **(knee_loci or {})}
+    loci = named_loci("biped", exact=exact, suffix={"actuated": -1.0})
     spec = decode("biped", loci)
     assert ("knee" in compliant_sets(spec)) == (not knee_actuated)
-    result = {"fitness": fitness, "distance_m": fitness, "sim_time_s": 0.3, "terminated": None}
+    result = {"fitness": fitness, "distance_m": fitness, "sim_time_s": sim_time_s, "terminated": terminated}
     return Walker(seed, 0, 0, loci, result, spec)
 
 
@@ -141,14 +142,11 @@ def test_figs67_compliant_walker_is_one_whose_knee_is_compliant(tmp_path):
 
 
 def test_figs67_prefer_a_knee_that_can_swing_free_or_suspension_to_a_fixed_one(tmp_path):
-    """A fixed compliant knee (Ce > 100 or Cv >= 10) barely moves, so it cannot show the paper's passive knee."""
+    """A fixed compliant knee (Ce > 100 or Cv >= 10) is stiff or heavily damped: it swings less than a free one."""
 
     def walker(seed, fitness, knee_locus, terminated=None):
-        loci = named_loci("biped", exact={"knee.actuated": -1.0, "upper_hip.actuated": 1.0,
-                                          "knee.elasticity": knee_locus, "knee.viscosity": -0.5},
-                          suffix={"actuated": -1.0})  # fmt: skip
-        result = {"fitness": fitness, "distance_m": fitness, "sim_time_s": 6.0, "terminated": terminated}
-        return Walker(seed, 0, 0, loci, result, decode("biped", loci))
+        knee = {"knee.elasticity": knee_locus, "knee.viscosity": -0.5}
+        return _biped_walker(seed, fitness, False, knee, sim_time_s=6.0, terminated=terminated)
 
     fixed, free = walker(4, 6.0, knee_locus=0.9), walker(5, 3.0, knee_locus=-0.5)
     crawled_free = walker(6, 8.0, knee_locus=-0.5, terminated="crawled")
